@@ -1,0 +1,24 @@
+# softao::ao — SSAO, HBAO, unsharp masking, blur, metrics and the frame pipeline; uses raster's
+# G-buffer. The Embree reference is a separate optional target (softao::raytrace).
+add_library(softao_ao
+  src/hbao.cpp
+  src/hbao_scalar.cpp
+  src/hbao_avx2.cpp
+  src/ssao.cpp
+  src/ssao_scalar.cpp
+  src/ssao_avx2.cpp
+  src/unsharp.cpp
+  src/blur.cpp
+  src/blur_scalar.cpp
+  src/blur_avx2.cpp
+  src/frame.cpp
+)
+add_library(softao::ao ALIAS softao_ao)
+set_target_properties(softao_ao PROPERTIES OUTPUT_NAME softao_ao EXPORT_NAME ao
+  VERSION ${PROJECT_VERSION} SOVERSION ${PROJECT_VERSION_MAJOR})
+target_include_directories(softao_ao
+  PUBLIC $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include> $<INSTALL_INTERFACE:include>
+  PRIVATE src)
+target_link_libraries(softao_ao PUBLIC softao_raster
+  PRIVATE $<BUILD_INTERFACE:softao_simd> $<BUILD_INTERFACE:softao_warnings>)
+softao_kernel_flags(softao_ao)

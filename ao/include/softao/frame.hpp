@@ -1,0 +1,109 @@
+// softao — the frame pipeline: transform -> raster -> AO -> blur -> shade, as one library call.
+// The `softao` command, the viewer and embedders all render through Renderer::render.
+//
+// Only what the requested outputs need is computed: no normals resolved when neither AO nor
+// shading reads them, no AO pass for --ao none, no shading unless a shaded image is wanted.
+// The AO term never depends on which other outputs were requested.
+#pragma once
+#include <cstdint>
+#include <memory>
+#include <optional>
+#include <vector>
+
+#include "softao/ao.hpp"
+#include "softao/blur.hpp"
+#include "softao/camera.hpp"
+#include "softao/context.hpp"
+#include "softao/gbuffer.hpp"
+#include "softao/image.hpp"
+#include "softao/rasterizer.hpp"
+#include "softao/scene.hpp"
+#include "softao/shade.hpp"
+
+namespace softao {
+
+enum class AoMode { kNone, kSsao, kHbao, kUnsharp, kRaytrace };
+
+struct AoSettings {
+  AoMode mode = AoMode::kHbao;
+  float radius = 1.0f;    // world units, shared by every mode
+  HbaoSettings hbao;      // hbao.radius is overwritten by `radius`
+  SsaoSettings ssao;      // likewise
+  UnsharpSettings unsharp;
+  int raytrace_samples = 64;  // rays per pixel for kRaytrace
+};
+
+// What the caller wants back. Depth is always available in the result.
+struct FrameOutputs {
+  bool shaded = false;
+  bool ao = false;
+  bool normals = false;
+};
+
+struct FrameSettings {
+  int width = 1920;
+  int height = 1080;
+  Camera camera;
+  AoSettings ao;
+  BlurSettings blur;
+  ShadeSettings shade;
+  FrameOutputs outputs;
+};
+
+struct FrameTimings {
+  double raster_ms = 0.0;   // transform + bin + raster + resolve
+  double ao_ms = 0.0;
+  double blur_ms = 0.0;
+  double shade_ms = 0.0;
+  double frame_ms = 0.0;    // everything from the loaded scene to finished buffers
+  RasterStats raster;
+};
+
+// Library-owned frame buffers, reused between frames.
+struct FrameResult {
+  GBuffer gbuffer;
+  Projection projection;
+  std::vector<float> ao;            // k_A after the blur, width × height (1 with AoMode::kNone)
+  std::vector<std::uint8_t> rgb;    // shaded image, 3 bytes per pixel, when outputs.shaded
+};
+
+// Hook for the ray-traced reference (implemented by the optional Embree target).
+class RayTracedAo {
+ public:
+  virtual ~RayTracedAo() = default;
+  // One-off preparation (BVH build) for `scene`; timed as prepare_ms.
+  virtual Status prepare(const Scene& scene) = 0;
+  virtual Status compute(const Scene& scene, const Camera& camera, const GBuffer& gbuffer,
+                         const Projection& projection, float radius, int samples,
+                         std::vector<float>& ao) = 0;
+};
+
+class Renderer {
+ public:
+  explicit Renderer(Context& context);
+  ~Renderer();
+  Renderer(const Renderer&) = delete;
+  Renderer& operator=(const Renderer&) = delete;
+
+  // Required for AoMode::kRaytrace; not owned.
+  void set_ray_traced_ao(RayTracedAo* raytracer) { raytracer_ = raytracer; }
+
+  // Validates the settings (naming the culprit) and renders one frame into `result`.
+  // When `shaded_target` has data, the shaded image is written there (caller-owned) instead of
+  // result.rgb.
+  Status render(const Scene& scene, const FrameSettings& settings, FrameResult& result,
+                FrameTimings& timings, ImageView<std::uint8_t> shaded_target = {});
+
+  Context& context() { return context_; }
+
+ private:
+  Context& context_;
+  Rasterizer rasterizer_;
+  RayTracedAo* raytracer_ = nullptr;
+  std::vector<float> blur_scratch_;
+};
+
+// Settings checks shared by the CLI and the library; messages name the flag.
+Status validate(const FrameSettings& settings);
+
+}  // namespace softao

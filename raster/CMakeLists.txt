@@ -1,0 +1,35 @@
+# softao::raster — scene, camera, clipping, binning, tile rasterization, G-buffer, shading.
+# Depends on GLM, tinygltf (header-only build, so fuzzing instruments the parser), stb.
+find_package(PkgConfig REQUIRED)
+pkg_check_modules(STB REQUIRED stb)
+find_path(TINYGLTF_INCLUDE_DIR tiny_gltf.h REQUIRED)
+find_path(NLOHMANN_JSON_INCLUDE_DIR nlohmann/json.hpp REQUIRED)
+
+# Internal 8-lane SIMD wrappers shared by raster and ao kernels (never installed).
+add_library(softao_simd INTERFACE)
+target_include_directories(softao_simd INTERFACE $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/simd>)
+
+add_library(softao_raster
+  src/thread_pool.cpp
+  src/context.cpp
+  src/scene.cpp
+  src/gltf_loader.cpp
+  src/builtin_scenes.cpp
+  src/camera.cpp
+  src/image_io.cpp
+  src/rasterizer.cpp
+  src/setup.cpp
+  src/tile_kernel_scalar.cpp
+  src/tile_kernel_avx2.cpp
+  src/shade.cpp
+)
+add_library(softao::raster ALIAS softao_raster)
+set_target_properties(softao_raster PROPERTIES OUTPUT_NAME softao_raster EXPORT_NAME raster
+  VERSION ${PROJECT_VERSION} SOVERSION ${PROJECT_VERSION_MAJOR})
+target_include_directories(softao_raster
+  PUBLIC $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include> $<INSTALL_INTERFACE:include>
+  PRIVATE src)
+target_include_directories(softao_raster SYSTEM PRIVATE ${TINYGLTF_INCLUDE_DIR} ${NLOHMANN_JSON_INCLUDE_DIR} ${STB_INCLUDE_DIRS})
+target_link_libraries(softao_raster PUBLIC glm::glm Threads::Threads
+  PRIVATE $<BUILD_INTERFACE:softao_simd> $<BUILD_INTERFACE:softao_warnings>)
+softao_kernel_flags(softao_raster)

@@ -1,0 +1,54 @@
+// softao — the G-buffer the rasterizer fills and the AO passes read.
+//
+// Rasterization writes only depth and a primitive id per pixel (a visibility buffer); the
+// channels below are resolved from it afterwards, and only those requested. Layout: planar
+// (structure of arrays), row-major, top row first, stride = width.
+#pragma once
+#include <cstdint>
+#include <vector>
+
+#include <glm/glm.hpp>
+
+namespace softao {
+
+inline constexpr std::uint16_t kNoMaterial = 0xFFFF;  // material id of background pixels
+
+// Which derived channels to resolve. Depth is always there.
+struct GBufferChannels {
+  bool normals = false;    // view-space face normals, turned to face the camera
+  bool materials = false;  // material ids
+  // Diagnostics: per pixel, how many triangles covered its centre before the depth test
+  // (overdraw; the watertightness tests count exactly-once coverage with it). Runs a separate
+  // kernel variant, so it costs nothing when off.
+  bool fragments = false;
+};
+
+struct GBuffer {
+  int width = 0;
+  int height = 0;
+  // Positive linear view depth (distance along -Z); 0 for background pixels.
+  std::vector<float> depth;
+  // View-space unit face normal, planar x / y / z; (0,0,0) for background. Empty unless resolved.
+  std::vector<float> normal_x, normal_y, normal_z;
+  // Material index per pixel, kNoMaterial for background. Empty unless resolved.
+  std::vector<std::uint16_t> material;
+  // Fragments per pixel (saturating at 65535). Empty unless requested.
+  std::vector<std::uint16_t> fragments;
+
+  std::size_t pixel_count() const { return static_cast<std::size_t>(width) * height; }
+  bool has_normals() const { return normal_x.size() == pixel_count() && pixel_count() > 0; }
+};
+
+// Projection constants the AO passes need to reconstruct view-space positions:
+// a pixel centre (px, py) at linear depth z sits at
+//   x = ((px) * 2/W - 1) * tan_half_fov_x * z,  y = (1 - (py) * 2/H) * tan_half_fov_y * z,  -z.
+struct Projection {
+  int width = 0;
+  int height = 0;
+  float tan_half_fov_x = 1.0f;
+  float tan_half_fov_y = 1.0f;
+  float znear = 0.1f;
+  float zfar = 100.0f;
+};
+
+}  // namespace softao

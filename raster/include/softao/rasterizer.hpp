@@ -1,0 +1,58 @@
+// softao — the tile-binned rasterizer: scene + camera -> G-buffer.
+//
+// Pipeline per frame, every stage on the Context's thread pool:
+//   1. transform  — per instance, view × world composed in double, vertices to view space (float)
+//   2. setup/bin  — per fixed-size chunk of triangles (the split never depends on the thread
+//                   count): near/far and guard-band clipping, back-face culling, snapping to
+//                   8-bit sub-pixel fixed point, then binning into 64×64 tiles
+//   3. raster     — per tile: each chunk's bin in submission order, 8×8 blocks with trivial
+//                   accept/reject, 8-pixel rows with exact integer edge functions (top-left
+//                   rule) and an early reverse depth test on 1/w
+//   4. resolve    — linear depth, and only the requested channels (normals, materials)
+// Results are bit-identical for any thread count and for the scalar and AVX2 paths.
+#pragma once
+#include <cstdint>
+#include <memory>
+
+#include "softao/camera.hpp"
+#include "softao/context.hpp"
+#include "softao/gbuffer.hpp"
+#include "softao/scene.hpp"
+
+namespace softao {
+
+// Largest image side accepted (the fixed-point guard band is sized for it).
+inline constexpr int kMaxImageSide = 16384;
+
+struct RasterStats {
+  std::uint64_t triangles_in = 0;          // triangles submitted (over instances)
+  std::uint64_t triangles_rasterized = 0;  // binned pieces after culling and clipping
+  std::uint64_t triangles_dropped = 0;     // degenerate or non-finite
+  std::uint64_t triangles_culled = 0;      // back-facing or outside the view
+  double transform_ms = 0.0;
+  double bin_ms = 0.0;        // setup + clipping + binning
+  double raster_ms = 0.0;     // tile rasterization
+  double resolve_ms = 0.0;
+  double total_ms() const { return transform_ms + bin_ms + raster_ms + resolve_ms; }
+};
+
+Projection make_projection(const Camera& camera, int width, int height);
+
+class Rasterizer {
+ public:
+  explicit Rasterizer(Context& context);
+  ~Rasterizer();
+  Rasterizer(const Rasterizer&) = delete;
+  Rasterizer& operator=(const Rasterizer&) = delete;
+
+  // Renders `scene` from `camera` into `out` (resized as needed; buffers are reused between
+  // frames). Fails for a bad size or camera, naming it.
+  Status render(const Scene& scene, const Camera& camera, int width, int height,
+                const GBufferChannels& channels, GBuffer& out, RasterStats& stats);
+
+ private:
+  struct Impl;
+  std::unique_ptr<Impl> impl_;
+};
+
+}  // namespace softao

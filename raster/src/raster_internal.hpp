@@ -1,0 +1,115 @@
+// softao — rasterizer internals shared by the orchestration (rasterizer.cpp), triangle setup and
+// binning (setup.cpp) and the per-ISA kernels (tile_kernel_*.cpp).
+#pragma once
+#include <cstddef>
+#include <cstdint>
+#include <vector>
+
+namespace softao::raster {
+
+// Fixed point: 8 sub-pixel bits. Pixel (x, y) samples at ((x << 8) + 128, (y << 8) + 128).
+inline constexpr int kSubpixelBits = 8;
+inline constexpr int kSubpixel = 1 << kSubpixelBits;
+// Guard band: vertices may lie this many pixels outside the image before a triangle is clipped at
+// the sides. With images up to 16384 pixels every snapped coordinate stays below 2^15 pixels =
+// 2^23 sub-pixel units, so edge deltas fit 25 bits, per-pixel edge values inside an 8×8 block
+// fit int32 with room to spare, and edge functions at any pixel fit int64.
+inline constexpr float kGuardBandPixels = 16000.0f;
+
+inline constexpr int kTileSize = 64;   // pixels; a tile is one parallel raster task
+inline constexpr int kBlockSize = 8;   // pixels; the unit of trivial accept/reject
+// Triangles per setup/binning chunk. Fixed, so the work split (and the order of triangles within
+// every tile) never depends on the thread count.
+inline constexpr std::size_t kChunkTriangles = 4096;
+// A triangle clipped by the near plane and 4 guard-band planes has at most 8 vertices, 6 pieces.
+inline constexpr std::size_t kMaxPiecesPerTriangle = 6;
+static_assert(kChunkTriangles * kMaxPiecesPerTriangle < 65536, "local ids are 16-bit");
+
+inline constexpr std::uint32_t kBackgroundId = 0xFFFFFFFFu;
+
+// Vertex outcodes, computed per vertex by the transform kernel.
+enum Outcode : std::int32_t {
+  kBehindNear = 1,    // w < near
+  kBeyondFar = 2,     // w > far
+  kLeft = 4,          // x < -w
+  kRight = 8,         // x > w
+  kBelow = 16,        // y < -w
+  kAbove = 32,        // y > w
+  kOutsideGuard = 64, // projected outside the guard band (only meaningful with w >= near)
+  kNonFinite = 128,
+};
+
+// Per-frame constants of the projection to fixed-point screen space.
+struct ScreenMapping {
+  float p00 = 1.0f, p11 = 1.0f;    // x_clip = p00 * x_view, y_clip = p11 * y_view, w = -z_view
+  float half_width = 0.5f, half_height = 0.5f;
+  float znear = 0.1f, zfar = 100.0f;
+  float guard_min_x = 0, guard_max_x = 0, guard_min_y = 0, guard_max_y = 0;  // pixels
+};
+
+// Transformed vertices, planar. X/Y are snapped sub-pixel coordinates (valid when the outcode has
+// neither kBehindNear nor kOutsideGuard), inv_w = 1/w is what the depth buffer stores.
+struct VertexBuffer {
+  std::vector<float> x, y, z;      // view space
+  std::vector<std::int32_t> sx, sy;
+  std::vector<float> inv_w;
+  std::vector<std::int32_t> outcode;
+  void resize(std::size_t n);
+};
+
+// Everything the tile kernel needs of one (piece of a) triangle.
+struct TriangleSetup {
+  std::int64_t edge_origin[3];  // edge function + fill-rule bias at pixel (0, 0)'s centre
+  std::int32_t step_x[3];       // edge change per pixel in x, in units of kSubpixel
+  std::int32_t step_y[3];       // ... in y
+  double depth_origin;          // 1/w at pixel (0, 0)'s centre (plane equation, extrapolated)
+  double depth_dx, depth_dy;    // 1/w change per pixel
+  std::int32_t min_x, min_y, max_x, max_y;  // pixel bounding box, clamped to the image
+};
+
+// Per-triangle attributes resolved into the G-buffer, indexed like the setups.
+struct TriangleAttributes {
+  float normal[3];  // view space, unit, facing the camera
+  std::uint32_t material;
+};
+
+// One chunk's setups and its bins: entries [bin_start[t], bin_start[t + 1]) of bin_items are the
+// chunk-local ids binned to tile t, in submission order.
+struct Chunk {
+  std::vector<TriangleSetup> setups;
+  std::vector<TriangleAttributes> attributes;
+  std::vector<std::uint32_t> bin_start;
+  std::vector<std::uint16_t> bin_items;
+  std::vector<std::uint32_t> scratch_pairs;  // (tile << 16 | local) before the counting sort
+  std::vector<std::uint32_t> scratch_cursor;
+  std::uint64_t rasterized = 0, dropped = 0, culled = 0;
+};
+
+// The raster targets: padded to whole tiles so kernels never bounds-check rows.
+struct RasterTargets {
+  int width = 0, height = 0;
+  int tiles_x = 0, tiles_y = 0;
+  std::size_t stride = 0;  // tiles_x * kTileSize
+  std::vector<float> inv_w;
+  std::vector<std::uint32_t> ids;  // (chunk << 16) | local, kBackgroundId for none
+  std::vector<std::uint16_t> fragments;  // only while GBufferChannels::fragments
+  std::vector<std::uint8_t> tile_written;
+  float clear_inv_w = 0.0f;  // 1/far: the strict depth test then rejects everything beyond far
+};
+
+// Kernel entry points, one set per instruction set (tile_kernel_scalar.cpp / _avx2.cpp).
+struct Kernels {
+  // Transforms positions [begin, end) (AoS float3, mesh space) by the 3×4 row-major view×world
+  // matrix and writes vertices [out_begin, out_begin + count) of `out`.
+  void (*transform)(const float* positions, std::size_t count, const float* matrix,
+                    const ScreenMapping& mapping, VertexBuffer& out, std::size_t out_begin);
+  // Rasterizes every chunk's bin of tile (tx, ty) into the targets, in chunk order.
+  void (*raster_tile)(const std::vector<Chunk>& chunks, int tx, int ty, RasterTargets& targets);
+  // The same, also counting covered pixel centres into targets.fragments (diagnostics).
+  void (*raster_tile_counting)(const std::vector<Chunk>& chunks, int tx, int ty, RasterTargets& targets);
+};
+
+const Kernels& scalar_kernels();
+const Kernels& avx2_kernels();
+
+}  // namespace softao::raster

@@ -1,0 +1,261 @@
+// softao — the rasterizer's frame orchestration: transform, setup/bin, raster, resolve.
+#include "softao/rasterizer.hpp"
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+
+#include "raster_internal.hpp"
+#include "setup.hpp"
+
+namespace softao {
+
+using namespace raster;
+
+namespace raster {
+void VertexBuffer::resize(std::size_t n) {
+  x.resize(n);
+  y.resize(n);
+  z.resize(n);
+  sx.resize(n);
+  sy.resize(n);
+  inv_w.resize(n);
+  outcode.resize(n);
+}
+}  // namespace raster
+
+namespace {
+
+constexpr double kPi = 3.14159265358979323846;
+constexpr std::size_t kTransformBatch = 16384;  // vertices per transform task
+
+double elapsed_ms(std::chrono::steady_clock::time_point since) {
+  return std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - since).count();
+}
+
+struct TransformTask {
+  std::size_t instance;
+  std::size_t begin, end;  // mesh-local vertex range
+};
+
+}  // namespace
+
+Projection make_projection(const Camera& camera, int width, int height) {
+  Projection p;
+  p.width = width;
+  p.height = height;
+  const double tan_y = std::tan(camera.fov_y_deg * kPi / 360.0);
+  p.tan_half_fov_y = static_cast<float>(tan_y);
+  p.tan_half_fov_x = static_cast<float>(tan_y * width / height);
+  p.znear = static_cast<float>(camera.znear);
+  p.zfar = static_cast<float>(camera.zfar);
+  return p;
+}
+
+struct Rasterizer::Impl {
+  explicit Impl(Context& c)
+      : context(c), kernels(c.simd() == SimdPath::kAvx2 ? avx2_kernels() : scalar_kernels()) {}
+
+  Context& context;
+  const Kernels& kernels;
+  std::vector<InstanceRange> instances;
+  std::vector<float> matrices;  // 12 floats per instance: rows of view × world
+  std::vector<TransformTask> transform_tasks;
+  VertexBuffer vertices;
+  std::vector<Chunk> chunks;
+  RasterTargets targets;
+
+  void prepare_instances(const Scene& scene, const Camera& camera);
+  void transform(const ScreenMapping& mapping);
+  void resolve(const GBufferChannels& channels, GBuffer& out);
+};
+
+void Rasterizer::Impl::prepare_instances(const Scene& scene, const Camera& camera) {
+  const std::size_t n = scene.instances.size();
+  instances.resize(n);
+  matrices.resize(12 * n);
+  transform_tasks.clear();
+  const glm::dmat4 view = camera.view();
+  std::size_t first_vertex = 0, first_triangle = 0;
+  for (std::size_t i = 0; i < n; ++i) {
+    const Instance& inst = scene.instances[i];
+    const Mesh& mesh = scene.meshes[inst.mesh];
+    InstanceRange& r = instances[i];
+    r.mesh = &mesh;
+    r.first_vertex = first_vertex;
+    r.first_triangle = first_triangle;
+    r.material = mesh.material;
+    r.cull_back = !scene.materials[mesh.material].double_sided;
+    r.mirrored = glm::determinant(glm::dmat3(inst.world)) < 0.0;
+    // Camera-relative: view × world composed in double, so far-away placements keep precision.
+    const glm::dmat4 m = view * inst.world;
+    for (int row = 0; row < 3; ++row) {
+      for (int col = 0; col < 4; ++col) matrices[12 * i + 4 * row + col] = static_cast<float>(m[col][row]);
+    }
+    for (std::size_t b = 0; b < mesh.positions.size(); b += kTransformBatch) {
+      transform_tasks.push_back({i, b, std::min(b + kTransformBatch, mesh.positions.size())});
+    }
+    first_vertex += mesh.positions.size();
+    first_triangle += mesh.triangle_count();
+  }
+  vertices.resize(first_vertex);
+}
+
+void Rasterizer::Impl::transform(const ScreenMapping& mapping) {
+  context.pool().parallel_for(transform_tasks.size(), [&](std::size_t k, int) {
+    const TransformTask& task = transform_tasks[k];
+    const InstanceRange& r = instances[task.instance];
+    kernels.transform(&r.mesh->positions[task.begin].x, task.end - task.begin,
+                      &matrices[12 * task.instance], mapping, vertices, r.first_vertex + task.begin);
+  });
+}
+
+void Rasterizer::Impl::resolve(const GBufferChannels& channels, GBuffer& out) {
+  const int w = targets.width, h = targets.height;
+  const std::size_t n = static_cast<std::size_t>(w) * h;
+  out.width = w;
+  out.height = h;
+  out.depth.resize(n);
+  if (channels.normals) {
+    out.normal_x.resize(n);
+    out.normal_y.resize(n);
+    out.normal_z.resize(n);
+  } else {
+    out.normal_x.clear();
+    out.normal_y.clear();
+    out.normal_z.clear();
+  }
+  if (channels.materials) {
+    out.material.resize(n);
+  } else {
+    out.material.clear();
+  }
+  if (channels.fragments) {
+    out.fragments.resize(n);
+  } else {
+    out.fragments.clear();
+  }
+  const std::size_t tile_count = static_cast<std::size_t>(targets.tiles_x) * targets.tiles_y;
+  context.pool().parallel_for(tile_count, [&](std::size_t tile, int) {
+    const int tx = static_cast<int>(tile % targets.tiles_x), ty = static_cast<int>(tile / targets.tiles_x);
+    const int x0 = tx * kTileSize, y0 = ty * kTileSize;
+    const int x1 = std::min(x0 + kTileSize, w), y1 = std::min(y0 + kTileSize, h);
+    const bool written = targets.tile_written[tile] != 0;
+    for (int y = y0; y < y1; ++y) {
+      const std::size_t src = static_cast<std::size_t>(y) * targets.stride;
+      const std::size_t dst = static_cast<std::size_t>(y) * w;
+      for (int x = x0; x < x1; ++x) {
+        const std::uint32_t id = written ? targets.ids[src + x] : kBackgroundId;
+        if (channels.fragments) out.fragments[dst + x] = written ? targets.fragments[src + x] : 0;
+        if (id == kBackgroundId) {
+          out.depth[dst + x] = 0.0f;
+          if (channels.normals) out.normal_x[dst + x] = out.normal_y[dst + x] = out.normal_z[dst + x] = 0.0f;
+          if (channels.materials) out.material[dst + x] = kNoMaterial;
+          continue;
+        }
+        out.depth[dst + x] = 1.0f / targets.inv_w[src + x];
+        if (channels.normals || channels.materials) {
+          const TriangleAttributes& a = chunks[id >> 16].attributes[id & 0xFFFF];
+          if (channels.normals) {
+            out.normal_x[dst + x] = a.normal[0];
+            out.normal_y[dst + x] = a.normal[1];
+            out.normal_z[dst + x] = a.normal[2];
+          }
+          if (channels.materials) out.material[dst + x] = static_cast<std::uint16_t>(a.material);
+        }
+      }
+    }
+  });
+}
+
+Rasterizer::Rasterizer(Context& context) : impl_(std::make_unique<Impl>(context)) {}
+Rasterizer::~Rasterizer() = default;
+
+Status Rasterizer::render(const Scene& scene, const Camera& camera, int width, int height,
+                          const GBufferChannels& channels, GBuffer& out, RasterStats& stats) {
+  if (width < 1 || height < 1 || width > kMaxImageSide || height > kMaxImageSide) {
+    return Status::error("--size: " + std::to_string(width) + "x" + std::to_string(height) +
+                         " is not within 1x1 .. " + std::to_string(kMaxImageSide) + "x" +
+                         std::to_string(kMaxImageSide));
+  }
+  if (Status s = camera.validate(); !s) return s;
+  if (scene.materials.size() > kNoMaterial) return Status::error("scene: more than 65535 materials");
+  Impl& im = *impl_;
+  stats = RasterStats{};
+  stats.triangles_in = scene.triangle_count();
+
+  auto start = std::chrono::steady_clock::now();
+  const Projection projection = make_projection(camera, width, height);
+  ScreenMapping mapping;
+  mapping.p00 = 1.0f / projection.tan_half_fov_x;
+  mapping.p11 = 1.0f / projection.tan_half_fov_y;
+  mapping.half_width = 0.5f * static_cast<float>(width);
+  mapping.half_height = 0.5f * static_cast<float>(height);
+  mapping.znear = projection.znear;
+  mapping.zfar = projection.zfar;
+  mapping.guard_min_x = -kGuardBandPixels;
+  mapping.guard_max_x = static_cast<float>(width) + kGuardBandPixels;
+  mapping.guard_min_y = -kGuardBandPixels;
+  mapping.guard_max_y = static_cast<float>(height) + kGuardBandPixels;
+  im.prepare_instances(scene, camera);
+  im.transform(mapping);
+  stats.transform_ms = elapsed_ms(start);
+
+  start = std::chrono::steady_clock::now();
+  RasterTargets& t = im.targets;
+  t.width = width;
+  t.height = height;
+  t.tiles_x = (width + kTileSize - 1) / kTileSize;
+  t.tiles_y = (height + kTileSize - 1) / kTileSize;
+  t.stride = static_cast<std::size_t>(t.tiles_x) * kTileSize;
+  const std::size_t padded = t.stride * static_cast<std::size_t>(t.tiles_y) * kTileSize;
+  if (t.inv_w.size() != padded) {
+    t.inv_w.assign(padded, 0.0f);
+    t.ids.assign(padded, kBackgroundId);
+  }
+  if (channels.fragments) {
+    t.fragments.resize(padded);
+  } else {
+    t.fragments.clear();
+  }
+  t.tile_written.assign(static_cast<std::size_t>(t.tiles_x) * t.tiles_y, 0);
+  t.clear_inv_w = static_cast<float>(1.0 / camera.zfar);
+
+  SetupFrame frame;
+  frame.instances = &im.instances;
+  frame.vertices = &im.vertices;
+  frame.mapping = mapping;
+  frame.width = width;
+  frame.height = height;
+  frame.tiles_x = t.tiles_x;
+  frame.tiles_y = t.tiles_y;
+  const std::size_t triangles = stats.triangles_in;
+  const std::size_t chunk_count = (triangles + kChunkTriangles - 1) / kChunkTriangles;
+  if (chunk_count > 65536) return Status::error("scene: more than 268 million triangles");
+  im.chunks.resize(chunk_count);
+  im.context.pool().parallel_for(chunk_count, [&](std::size_t c, int) {
+    const std::size_t first = c * kChunkTriangles;
+    setup_and_bin_chunk(frame, first, std::min(kChunkTriangles, triangles - first), im.chunks[c]);
+  });
+  for (const Chunk& c : im.chunks) {
+    stats.triangles_rasterized += c.rasterized;
+    stats.triangles_dropped += c.dropped;
+    stats.triangles_culled += c.culled;
+  }
+  stats.bin_ms = elapsed_ms(start);
+
+  start = std::chrono::steady_clock::now();
+  // Tile columns of one row are adjacent in memory; dynamic scheduling balances busy tiles.
+  im.context.pool().parallel_for(t.tile_written.size(), [&](std::size_t tile, int) {
+    (channels.fragments ? im.kernels.raster_tile_counting : im.kernels.raster_tile)(im.chunks, static_cast<int>(tile % t.tiles_x),
+                           static_cast<int>(tile / t.tiles_x), t);
+  });
+  stats.raster_ms = elapsed_ms(start);
+
+  start = std::chrono::steady_clock::now();
+  im.resolve(channels, out);
+  stats.resolve_ms = elapsed_ms(start);
+  return {};
+}
+
+}  // namespace softao

@@ -1,0 +1,287 @@
+// softao — triangle setup: culling, clipping (near plane always, guard band only when a vertex
+// would overflow fixed point), snapping, edge functions, depth plane, and binning into tiles.
+#include "setup.hpp"
+
+#include <algorithm>
+#include <cmath>
+
+namespace softao::raster {
+
+namespace {
+
+struct ClipVertex {
+  double x, y, w;  // clip space (z is not needed: depth is 1/w)
+  int original;    // 0..2 for an unclipped input vertex, -1 for one made by clipping
+};
+
+// Snapped screen vertex as the edge setup consumes it.
+struct ScreenVertex {
+  std::int32_t x, y;
+  float inv_w;
+};
+
+std::int64_t floor_div(std::int64_t value, std::int64_t divisor) {
+  std::int64_t q = value / divisor;
+  if ((value % divisor != 0) && ((value < 0) != (divisor < 0))) --q;
+  return q;
+}
+
+// Sutherland-Hodgman against one plane d(v) >= 0. The intersection is always computed from the
+// inside vertex towards the outside one, so two triangles sharing a clipped edge get the very
+// same new vertex (no cracks along clipped edges).
+template <typename Distance>
+int clip_polygon(const ClipVertex* in, int n, ClipVertex* out, Distance distance) {
+  int m = 0;
+  for (int i = 0; i < n; ++i) {
+    const ClipVertex& a = in[i];
+    const ClipVertex& b = in[(i + 1) % n];
+    const double da = distance(a), db = distance(b);
+    if (da >= 0.0) out[m++] = a;
+    if ((da >= 0.0) != (db >= 0.0)) {
+      const ClipVertex& inside = da >= 0.0 ? a : b;
+      const ClipVertex& outside = da >= 0.0 ? b : a;
+      const double di = da >= 0.0 ? da : db, dout = da >= 0.0 ? db : da;
+      const double t = di / (di - dout);
+      out[m++] = {inside.x + t * (outside.x - inside.x), inside.y + t * (outside.y - inside.y),
+                  inside.w + t * (outside.w - inside.w), -1};
+    }
+  }
+  return m;
+}
+
+class ChunkBuilder {
+ public:
+  ChunkBuilder(const SetupFrame& frame, Chunk& chunk) : frame_(frame), chunk_(chunk) {}
+
+  void triangle(const InstanceRange& instance, const std::uint32_t* index) {
+    const VertexBuffer& v = *frame_.vertices;
+    const std::size_t i[3] = {instance.first_vertex + index[0], instance.first_vertex + index[1],
+                              instance.first_vertex + index[2]};
+    const std::int32_t c0 = v.outcode[i[0]], c1 = v.outcode[i[1]], c2 = v.outcode[i[2]];
+    if ((c0 | c1 | c2) & kNonFinite) {
+      ++chunk_.dropped;
+      return;
+    }
+    constexpr std::int32_t kFrustum = kBehindNear | kBeyondFar | kLeft | kRight | kBelow | kAbove;
+    if (c0 & c1 & c2 & kFrustum) {
+      ++chunk_.culled;
+      return;
+    }
+    if (((c0 | c1 | c2) & (kBehindNear | kOutsideGuard)) == 0) {
+      const ScreenVertex s[3] = {{v.sx[i[0]], v.sy[i[0]], v.inv_w[i[0]]},
+                                 {v.sx[i[1]], v.sy[i[1]], v.inv_w[i[1]]},
+                                 {v.sx[i[2]], v.sy[i[2]], v.inv_w[i[2]]}};
+      const std::int64_t area = signed_area(s[0], s[1], s[2]);
+      if (area == 0) {
+        ++chunk_.dropped;
+        return;
+      }
+      // y points down on screen: a counter-clockwise triangle (as seen) has negative area.
+      const bool front = (area < 0) != instance.mirrored;
+      if (instance.cull_back && !front) {
+        ++chunk_.culled;
+        return;
+      }
+      const TriangleAttributes attributes = make_attributes(i, instance.material);
+      if (!emit(s[0], s[1], s[2], attributes)) ++chunk_.culled;
+      return;
+    }
+    clipped_triangle(instance, i);
+  }
+
+ private:
+  static std::int64_t signed_area(const ScreenVertex& a, const ScreenVertex& b, const ScreenVertex& c) {
+    return static_cast<std::int64_t>(b.x - a.x) * (c.y - a.y) -
+           static_cast<std::int64_t>(c.x - a.x) * (b.y - a.y);
+  }
+
+  glm::dvec3 view_position(std::size_t i) const {
+    const VertexBuffer& v = *frame_.vertices;
+    return {v.x[i], v.y[i], v.z[i]};
+  }
+
+  // Face normal in view space, turned to face the eye (the origin).
+  TriangleAttributes make_attributes(const std::size_t* i, std::uint32_t material) const {
+    const glm::dvec3 p0 = view_position(i[0]);
+    glm::dvec3 n = glm::cross(view_position(i[1]) - p0, view_position(i[2]) - p0);
+    const double length = glm::length(n);
+    n = (length > 0.0 && std::isfinite(length)) ? n / length : glm::dvec3(0, 0, 1);
+    if (glm::dot(n, -p0) < 0.0) n = -n;
+    TriangleAttributes a{};
+    a.normal[0] = static_cast<float>(n.x);
+    a.normal[1] = static_cast<float>(n.y);
+    a.normal[2] = static_cast<float>(n.z);
+    a.material = material;
+    return a;
+  }
+
+  void clipped_triangle(const InstanceRange& instance, const std::size_t* i) {
+    const ScreenMapping& map = frame_.mapping;
+    const glm::dvec3 p[3] = {view_position(i[0]), view_position(i[1]), view_position(i[2])};
+    const double facing = glm::dot(glm::cross(p[1] - p[0], p[2] - p[0]), -p[0]);
+    if (facing == 0.0 || !std::isfinite(facing)) {
+      ++chunk_.dropped;
+      return;
+    }
+    const bool seen_ccw = facing > 0.0;
+    const bool front = seen_ccw != instance.mirrored;
+    if (instance.cull_back && !front) {
+      ++chunk_.culled;
+      return;
+    }
+    ClipVertex a[16], b[16];
+    for (int k = 0; k < 3; ++k) a[k] = {double(map.p00) * p[k].x, double(map.p11) * p[k].y, -p[k].z, k};
+    const double znear = double(map.znear);
+    int n = clip_polygon(a, 3, b, [&](const ClipVertex& c) { return c.w - znear; });
+    ClipVertex* poly = b;
+    // Guard-band planes, slightly inset so clipped vertices snap safely inside the band.
+    const double hw = double(map.half_width), hh = double(map.half_height);
+    const double gx0 = double(map.guard_min_x) + 1.0, gx1 = double(map.guard_max_x) - 1.0;
+    const double gy0 = double(map.guard_min_y) + 1.0, gy1 = double(map.guard_max_y) - 1.0;
+    bool outside = false;
+    for (int k = 0; k < n; ++k) {
+      const double sx = poly[k].x / poly[k].w * hw + hw, sy = hh - poly[k].y / poly[k].w * hh;
+      outside = outside || !(sx >= gx0 && sx <= gx1 && sy >= gy0 && sy <= gy1);
+    }
+    if (outside) {
+      n = clip_polygon(b, n, a, [&](const ClipVertex& c) { return c.x * hw + (hw - gx0) * c.w; });
+      n = clip_polygon(a, n, b, [&](const ClipVertex& c) { return (gx1 - hw) * c.w - c.x * hw; });
+      n = clip_polygon(b, n, a, [&](const ClipVertex& c) { return (hh - gy0) * c.w - c.y * hh; });
+      n = clip_polygon(a, n, b, [&](const ClipVertex& c) { return c.y * hh + (gy1 - hh) * c.w; });
+    }
+    if (n < 3) {
+      ++chunk_.culled;
+      return;
+    }
+    const VertexBuffer& v = *frame_.vertices;
+    ScreenVertex s[16];
+    for (int k = 0; k < n; ++k) {
+      const int o = poly[k].original;
+      if (o >= 0 && (v.outcode[i[o]] & (kBehindNear | kOutsideGuard)) == 0) {
+        s[k] = {v.sx[i[o]], v.sy[i[o]], v.inv_w[i[o]]};  // exactly as its unclipped neighbours
+      } else {
+        const double sx = poly[k].x / poly[k].w * hw + hw, sy = hh - poly[k].y / poly[k].w * hh;
+        s[k] = {static_cast<std::int32_t>(std::llround(sx * kSubpixel)),
+                static_cast<std::int32_t>(std::llround(sy * kSubpixel)),
+                static_cast<float>(1.0 / poly[k].w)};
+      }
+    }
+    const TriangleAttributes attributes = make_attributes(i, instance.material);
+    bool any = false;
+    for (int k = 1; k + 1 < n; ++k) {
+      const std::int64_t area = signed_area(s[0], s[k], s[k + 1]);
+      // A piece whose snapped winding disagrees with the triangle's is a snapping sliver.
+      if (area == 0 || (area < 0) != seen_ccw) continue;
+      any = emit(s[0], s[k], s[k + 1], attributes) || any;
+    }
+    if (!any) ++chunk_.culled;
+  }
+
+  // Edge functions, depth plane, bounding box and bins of one piece. Returns false when it covers
+  // no pixel centre's bounding box inside the image.
+  bool emit(ScreenVertex v0, ScreenVertex v1, ScreenVertex v2, const TriangleAttributes& attributes) {
+    if (signed_area(v0, v1, v2) < 0) std::swap(v1, v2);  // make the inside positive
+    const ScreenVertex v[3] = {v0, v1, v2};
+    const std::int32_t min_x = std::min({v0.x, v1.x, v2.x}), max_x = std::max({v0.x, v1.x, v2.x});
+    const std::int32_t min_y = std::min({v0.y, v1.y, v2.y}), max_y = std::max({v0.y, v1.y, v2.y});
+    constexpr std::int64_t kHalf = kSubpixel / 2;
+    TriangleSetup t{};
+    t.min_x = static_cast<std::int32_t>(std::max<std::int64_t>(floor_div(min_x - kHalf + kSubpixel - 1, kSubpixel), 0));
+    t.min_y = static_cast<std::int32_t>(std::max<std::int64_t>(floor_div(min_y - kHalf + kSubpixel - 1, kSubpixel), 0));
+    t.max_x = static_cast<std::int32_t>(std::min<std::int64_t>(floor_div(max_x - kHalf, kSubpixel), frame_.width - 1));
+    t.max_y = static_cast<std::int32_t>(std::min<std::int64_t>(floor_div(max_y - kHalf, kSubpixel), frame_.height - 1));
+    if (t.min_x > t.max_x || t.min_y > t.max_y) return false;
+
+    for (int e = 0; e < 3; ++e) {
+      const ScreenVertex& a = v[e];
+      const ScreenVertex& b = v[(e + 1) % 3];
+      const std::int32_t dx = b.x - a.x, dy = b.y - a.y;
+      // Top-left rule (y down, inside positive): left edges go up, top edges go right.
+      const bool top_left = dy < 0 || (dy == 0 && dx > 0);
+      t.step_x[e] = -dy;
+      t.step_y[e] = dx;
+      t.edge_origin[e] = static_cast<std::int64_t>(-dy) * (kHalf - a.x) +
+                         static_cast<std::int64_t>(dx) * (kHalf - a.y) + (top_left ? 0 : -1);
+    }
+
+    // Depth plane of 1/w over pixel coordinates, from the snapped vertices.
+    const double x0 = v0.x / double(kSubpixel), y0 = v0.y / double(kSubpixel);
+    const double x1 = v1.x / double(kSubpixel) - x0, y1 = v1.y / double(kSubpixel) - y0;
+    const double x2 = v2.x / double(kSubpixel) - x0, y2 = v2.y / double(kSubpixel) - y0;
+    const double z0 = v0.inv_w;
+    const double z1 = double(v1.inv_w) - z0, z2 = double(v2.inv_w) - z0;
+    const double area = x1 * y2 - x2 * y1;
+    t.depth_dx = (z1 * y2 - z2 * y1) / area;
+    t.depth_dy = (z2 * x1 - z1 * x2) / area;
+    t.depth_origin = z0 + t.depth_dx * (0.5 - x0) + t.depth_dy * (0.5 - y0);
+
+    const std::size_t local = chunk_.setups.size();
+    bool binned = false;
+    const int tx0 = t.min_x / kTileSize, tx1 = t.max_x / kTileSize;
+    const int ty0 = t.min_y / kTileSize, ty1 = t.max_y / kTileSize;
+    const bool test_tiles = (tx1 - tx0) > 1 && (ty1 - ty0) > 1;
+    for (int ty = ty0; ty <= ty1; ++ty) {
+      for (int tx = tx0; tx <= tx1; ++tx) {
+        if (test_tiles && !overlaps_tile(t, tx * kTileSize, ty * kTileSize)) continue;
+        chunk_.scratch_pairs.push_back(
+            (static_cast<std::uint32_t>(ty * frame_.tiles_x + tx) << 16) | static_cast<std::uint32_t>(local));
+        binned = true;
+      }
+    }
+    if (!binned) return false;
+    chunk_.setups.push_back(t);
+    chunk_.attributes.push_back(attributes);
+    ++chunk_.rasterized;
+    return true;
+  }
+
+  // Conservative: false only if some edge excludes every pixel centre of the tile.
+  static bool overlaps_tile(const TriangleSetup& t, int x, int y) {
+    for (int e = 0; e < 3; ++e) {
+      const std::int64_t at = t.edge_origin[e] +
+          (static_cast<std::int64_t>(t.step_x[e]) * x + static_cast<std::int64_t>(t.step_y[e]) * y) * kSubpixel;
+      const std::int64_t sx = static_cast<std::int64_t>(t.step_x[e]) * (kTileSize - 1) * kSubpixel;
+      const std::int64_t sy = static_cast<std::int64_t>(t.step_y[e]) * (kTileSize - 1) * kSubpixel;
+      if (at + std::max<std::int64_t>(sx, 0) + std::max<std::int64_t>(sy, 0) < 0) return false;
+    }
+    return true;
+  }
+
+  const SetupFrame& frame_;
+  Chunk& chunk_;
+};
+
+}  // namespace
+
+void setup_and_bin_chunk(const SetupFrame& frame, std::size_t first, std::size_t count, Chunk& chunk) {
+  chunk.setups.clear();
+  chunk.attributes.clear();
+  chunk.scratch_pairs.clear();
+  chunk.rasterized = chunk.dropped = chunk.culled = 0;
+
+  const std::vector<InstanceRange>& instances = *frame.instances;
+  // The instance holding triangle `first`: the last one starting at or before it.
+  auto it = std::upper_bound(instances.begin(), instances.end(), first,
+                             [](std::size_t g, const InstanceRange& r) { return g < r.first_triangle; });
+  std::size_t k = static_cast<std::size_t>(it - instances.begin()) - 1;
+  ChunkBuilder builder(frame, chunk);
+  for (std::size_t g = first; g < first + count; ++g) {
+    while (k + 1 < instances.size() && g >= instances[k + 1].first_triangle) ++k;
+    const InstanceRange& instance = instances[k];
+    builder.triangle(instance, instance.mesh->indices.data() + 3 * (g - instance.first_triangle));
+  }
+
+  // Counting sort of (tile, local) pairs by tile; stable, so each bin keeps submission order.
+  const std::size_t tiles = static_cast<std::size_t>(frame.tiles_x) * frame.tiles_y;
+  chunk.bin_start.assign(tiles + 1, 0);
+  for (std::uint32_t pair : chunk.scratch_pairs) ++chunk.bin_start[(pair >> 16) + 1];
+  for (std::size_t t = 0; t < tiles; ++t) chunk.bin_start[t + 1] += chunk.bin_start[t];
+  chunk.bin_items.resize(chunk.scratch_pairs.size());
+  std::vector<std::uint32_t>& cursor = chunk.scratch_cursor;
+  cursor.assign(chunk.bin_start.begin(), chunk.bin_start.end() - 1);
+  for (std::uint32_t pair : chunk.scratch_pairs) {
+    chunk.bin_items[cursor[pair >> 16]++] = static_cast<std::uint16_t>(pair & 0xFFFF);
+  }
+}
+
+}  // namespace softao::raster

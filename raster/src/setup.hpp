@@ -1,0 +1,33 @@
+// softao — triangle setup, clipping and binning of one chunk of triangles.
+#pragma once
+#include <cstdint>
+#include <vector>
+
+#include "raster_internal.hpp"
+#include "softao/scene.hpp"
+
+namespace softao::raster {
+
+// A drawn instance as the setup stage sees it.
+struct InstanceRange {
+  const Mesh* mesh = nullptr;
+  std::size_t first_vertex = 0;    // into the frame's VertexBuffer
+  std::size_t first_triangle = 0;  // in the frame's global triangle order
+  std::uint32_t material = 0;
+  bool cull_back = true;
+  bool mirrored = false;  // negative determinant: winding flips
+};
+
+struct SetupFrame {
+  const std::vector<InstanceRange>* instances = nullptr;
+  const VertexBuffer* vertices = nullptr;
+  ScreenMapping mapping;
+  int width = 0, height = 0;
+  int tiles_x = 0, tiles_y = 0;
+};
+
+// Sets up triangles [first, first + count) of the global order into `chunk` and bins them.
+void setup_and_bin_chunk(const SetupFrame& frame, std::size_t first, std::size_t count,
+                         Chunk& chunk);
+
+}  // namespace softao::raster

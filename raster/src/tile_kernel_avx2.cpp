@@ -1,0 +1,20 @@
+// softao — rasterizer kernels, avx2 build of tile_kernel.inl.
+#include <cstdint>
+#include <vector>
+
+#include "raster_internal.hpp"
+#include "vec8_avx2.hpp"
+
+namespace softao::raster {
+namespace avx2 {
+using namespace softao::simd_avx2;
+#include "tile_kernel.inl"
+}  // namespace avx2
+
+const Kernels& avx2_kernels() {
+  static const Kernels kernels{&avx2::transform_vertices, &avx2::raster_tile<false>,
+                                 &avx2::raster_tile<true>};
+  return kernels;
+}
+
+}  // namespace softao::raster

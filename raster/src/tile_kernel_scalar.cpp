@@ -1,0 +1,20 @@
+// softao — rasterizer kernels, scalar build of tile_kernel.inl.
+#include <cstdint>
+#include <vector>
+
+#include "raster_internal.hpp"
+#include "vec8_scalar.hpp"
+
+namespace softao::raster {
+namespace scalar {
+using namespace softao::simd_scalar;
+#include "tile_kernel.inl"
+}  // namespace scalar
+
+const Kernels& scalar_kernels() {
+  static const Kernels kernels{&scalar::transform_vertices, &scalar::raster_tile<false>,
+                                 &scalar::raster_tile<true>};
+  return kernels;
+}
+
+}  // namespace softao::raster
