@@ -398,7 +398,11 @@ TEST_CASE("image sizes 1x1, 7x3, 4097x17 and 7680x4320", "[raster]") {
   b.add({{-1e4f, -1e4f, -5}, {1e4f, -1e4f, -5}, {0, 1e4f, -5}}, {0, 1, 2});
   b.add({{-0.2f, -0.2f, -2}, {0.2f, -0.2f, -2}, {0, 0.2f, -2}}, {0, 1, 2});
   const Camera cam = origin_camera(0.1, 10.0, 60.0);
-  for (auto [w, h] : {std::pair{1, 1}, {7, 3}, {4097, 17}, {7680, 4320}}) {
+  for (auto [w, h] : {std::pair{1, 1}, {7, 3}, {4097, 17}
+#ifndef SOFTAO_SKIP_LARGE_TESTS  // 8K runs in the Release build only (too slow under sanitizers)
+                      , {7680, 4320}
+#endif
+       }) {
     const GBuffer g = render(b.scene, cam, w, h);
     REQUIRE(g.width == w);
     REQUIRE(g.height == h);

@@ -65,6 +65,8 @@ struct TriangleSetup {
   double depth_origin;          // 1/w at pixel (0, 0)'s centre (plane equation, extrapolated)
   double depth_dx, depth_dy;    // 1/w change per pixel
   std::int32_t min_x, min_y, max_x, max_y;  // pixel bounding box, clamped to the image
+  // Snapped x extent under 8 pixels: the tile kernel takes the one-span-per-row path.
+  bool narrow;
 };
 
 // Per-triangle attributes resolved into the G-buffer, indexed like the setups.
@@ -83,6 +85,13 @@ struct Chunk {
   std::vector<std::uint32_t> scratch_pairs;  // (tile << 16 | local) before the counting sort
   std::vector<std::uint32_t> scratch_cursor;
   std::uint64_t rasterized = 0, dropped = 0, culled = 0;
+  std::uint32_t first_id = 0;  // global id of setups[0]: ids are dense over the frame
+};
+
+// Every binned piece's attributes, planar and indexed by global id (for gathers in resolve).
+struct FlatAttributes {
+  std::vector<float> normal_x, normal_y, normal_z;
+  std::vector<std::int32_t> material;
 };
 
 // The raster targets: padded to whole tiles so kernels never bounds-check rows.
@@ -91,7 +100,7 @@ struct RasterTargets {
   int tiles_x = 0, tiles_y = 0;
   std::size_t stride = 0;  // tiles_x * kTileSize
   std::vector<float> inv_w;
-  std::vector<std::uint32_t> ids;  // (chunk << 16) | local, kBackgroundId for none
+  std::vector<std::uint32_t> ids;  // chunk.first_id + local, kBackgroundId for none
   std::vector<std::uint16_t> fragments;  // only while GBufferChannels::fragments
   std::vector<std::uint8_t> tile_written;
   float clear_inv_w = 0.0f;  // 1/far: the strict depth test then rejects everything beyond far
@@ -107,6 +116,9 @@ struct Kernels {
   void (*raster_tile)(const std::vector<Chunk>& chunks, int tx, int ty, RasterTargets& targets);
   // The same, also counting covered pixel centres into targets.fragments (diagnostics).
   void (*raster_tile_counting)(const std::vector<Chunk>& chunks, int tx, int ty, RasterTargets& targets);
+  // Resolves tile (tx, ty) into linear depth and, where the pointers are non-null, normals.
+  void (*resolve_tile)(const RasterTargets& targets, const FlatAttributes& attributes, int tx, int ty,
+                       float* depth, float* normal_x, float* normal_y, float* normal_z);
 };
 
 const Kernels& scalar_kernels();

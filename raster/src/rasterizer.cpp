@@ -64,6 +64,7 @@ struct Rasterizer::Impl {
   VertexBuffer vertices;
   std::vector<Chunk> chunks;
   RasterTargets targets;
+  FlatAttributes attributes;
 
   void prepare_instances(const Scene& scene, const Camera& camera);
   void transform(const ScreenMapping& mapping);
@@ -138,31 +139,23 @@ void Rasterizer::Impl::resolve(const GBufferChannels& channels, GBuffer& out) {
   const std::size_t tile_count = static_cast<std::size_t>(targets.tiles_x) * targets.tiles_y;
   context.pool().parallel_for(tile_count, [&](std::size_t tile, int) {
     const int tx = static_cast<int>(tile % targets.tiles_x), ty = static_cast<int>(tile / targets.tiles_x);
+    kernels.resolve_tile(targets, attributes, tx, ty, out.depth.data(),
+                         channels.normals ? out.normal_x.data() : nullptr,
+                         channels.normals ? out.normal_y.data() : nullptr,
+                         channels.normals ? out.normal_z.data() : nullptr);
+    if (!channels.materials && !channels.fragments) return;
+    const bool written = targets.tile_written[tile] != 0;
     const int x0 = tx * kTileSize, y0 = ty * kTileSize;
     const int x1 = std::min(x0 + kTileSize, w), y1 = std::min(y0 + kTileSize, h);
-    const bool written = targets.tile_written[tile] != 0;
     for (int y = y0; y < y1; ++y) {
       const std::size_t src = static_cast<std::size_t>(y) * targets.stride;
       const std::size_t dst = static_cast<std::size_t>(y) * w;
       for (int x = x0; x < x1; ++x) {
         const std::uint32_t id = written ? targets.ids[src + x] : kBackgroundId;
+        if (channels.materials) {
+          out.material[dst + x] = id == kBackgroundId ? kNoMaterial : static_cast<std::uint16_t>(attributes.material[id]);
+        }
         if (channels.fragments) out.fragments[dst + x] = written ? targets.fragments[src + x] : 0;
-        if (id == kBackgroundId) {
-          out.depth[dst + x] = 0.0f;
-          if (channels.normals) out.normal_x[dst + x] = out.normal_y[dst + x] = out.normal_z[dst + x] = 0.0f;
-          if (channels.materials) out.material[dst + x] = kNoMaterial;
-          continue;
-        }
-        out.depth[dst + x] = 1.0f / targets.inv_w[src + x];
-        if (channels.normals || channels.materials) {
-          const TriangleAttributes& a = chunks[id >> 16].attributes[id & 0xFFFF];
-          if (channels.normals) {
-            out.normal_x[dst + x] = a.normal[0];
-            out.normal_y[dst + x] = a.normal[1];
-            out.normal_z[dst + x] = a.normal[2];
-          }
-          if (channels.materials) out.material[dst + x] = static_cast<std::uint16_t>(a.material);
-        }
       }
     }
   });
@@ -231,17 +224,38 @@ Status Rasterizer::render(const Scene& scene, const Camera& camera, int width, i
   frame.tiles_y = t.tiles_y;
   const std::size_t triangles = stats.triangles_in;
   const std::size_t chunk_count = (triangles + kChunkTriangles - 1) / kChunkTriangles;
-  if (chunk_count > 65536) return Status::error("scene: more than 268 million triangles");
   im.chunks.resize(chunk_count);
   im.context.pool().parallel_for(chunk_count, [&](std::size_t c, int) {
     const std::size_t first = c * kChunkTriangles;
     setup_and_bin_chunk(frame, first, std::min(kChunkTriangles, triangles - first), im.chunks[c]);
   });
-  for (const Chunk& c : im.chunks) {
+  std::uint64_t ids = 0;
+  for (Chunk& c : im.chunks) {
+    c.first_id = static_cast<std::uint32_t>(ids);
+    ids += c.setups.size();
     stats.triangles_rasterized += c.rasterized;
     stats.triangles_dropped += c.dropped;
     stats.triangles_culled += c.culled;
   }
+  // Gathers index with signed 32-bit lanes.
+  if (ids >= 0x7FFFFFFFu) return Status::error("scene: more than 2^31 triangle pieces survive clipping");
+  // Attributes become planar and dense, indexed by global id, for the resolve's gathers.
+  FlatAttributes& fa = im.attributes;
+  fa.normal_x.resize(ids);
+  fa.normal_y.resize(ids);
+  fa.normal_z.resize(ids);
+  fa.material.resize(ids);
+  im.context.pool().parallel_for(chunk_count, [&](std::size_t c, int) {
+    const Chunk& chunk = im.chunks[c];
+    for (std::size_t k = 0; k < chunk.attributes.size(); ++k) {
+      const TriangleAttributes& a = chunk.attributes[k];
+      const std::size_t id = chunk.first_id + k;
+      fa.normal_x[id] = a.normal[0];
+      fa.normal_y[id] = a.normal[1];
+      fa.normal_z[id] = a.normal[2];
+      fa.material[id] = static_cast<std::int32_t>(a.material);
+    }
+  });
   stats.bin_ms = elapsed_ms(start);
 
   start = std::chrono::steady_clock::now();

@@ -20,11 +20,8 @@ struct ScreenVertex {
   float inv_w;
 };
 
-std::int64_t floor_div(std::int64_t value, std::int64_t divisor) {
-  std::int64_t q = value / divisor;
-  if ((value % divisor != 0) && ((value < 0) != (divisor < 0))) --q;
-  return q;
-}
+// floor(value / 256): an arithmetic shift (well defined for negative values since C++20).
+std::int64_t floor_div_subpixel(std::int64_t value) { return value >> kSubpixelBits; }
 
 // Sutherland-Hodgman against one plane d(v) >= 0. The intersection is always computed from the
 // inside vertex towards the outside one, so two triangles sharing a clipped edge get the very
@@ -82,8 +79,7 @@ class ChunkBuilder {
         ++chunk_.culled;
         return;
       }
-      const TriangleAttributes attributes = make_attributes(i, instance.material);
-      if (!emit(s[0], s[1], s[2], attributes)) ++chunk_.culled;
+      if (!emit(s[0], s[1], s[2], i, instance.material)) ++chunk_.culled;
       return;
     }
     clipped_triangle(instance, i);
@@ -166,31 +162,33 @@ class ChunkBuilder {
                 static_cast<float>(1.0 / poly[k].w)};
       }
     }
-    const TriangleAttributes attributes = make_attributes(i, instance.material);
     bool any = false;
     for (int k = 1; k + 1 < n; ++k) {
       const std::int64_t area = signed_area(s[0], s[k], s[k + 1]);
       // A piece whose snapped winding disagrees with the triangle's is a snapping sliver.
       if (area == 0 || (area < 0) != seen_ccw) continue;
-      any = emit(s[0], s[k], s[k + 1], attributes) || any;
+      any = emit(s[0], s[k], s[k + 1], i, instance.material) || any;
     }
     if (!any) ++chunk_.culled;
   }
 
   // Edge functions, depth plane, bounding box and bins of one piece. Returns false when it covers
   // no pixel centre's bounding box inside the image.
-  bool emit(ScreenVertex v0, ScreenVertex v1, ScreenVertex v2, const TriangleAttributes& attributes) {
+  // `vertex` and `material` give the attributes, computed only for pieces that get binned.
+  bool emit(ScreenVertex v0, ScreenVertex v1, ScreenVertex v2, const std::size_t* vertex,
+            std::uint32_t material) {
     if (signed_area(v0, v1, v2) < 0) std::swap(v1, v2);  // make the inside positive
     const ScreenVertex v[3] = {v0, v1, v2};
     const std::int32_t min_x = std::min({v0.x, v1.x, v2.x}), max_x = std::max({v0.x, v1.x, v2.x});
     const std::int32_t min_y = std::min({v0.y, v1.y, v2.y}), max_y = std::max({v0.y, v1.y, v2.y});
     constexpr std::int64_t kHalf = kSubpixel / 2;
     TriangleSetup t{};
-    t.min_x = static_cast<std::int32_t>(std::max<std::int64_t>(floor_div(min_x - kHalf + kSubpixel - 1, kSubpixel), 0));
-    t.min_y = static_cast<std::int32_t>(std::max<std::int64_t>(floor_div(min_y - kHalf + kSubpixel - 1, kSubpixel), 0));
-    t.max_x = static_cast<std::int32_t>(std::min<std::int64_t>(floor_div(max_x - kHalf, kSubpixel), frame_.width - 1));
-    t.max_y = static_cast<std::int32_t>(std::min<std::int64_t>(floor_div(max_y - kHalf, kSubpixel), frame_.height - 1));
+    t.min_x = static_cast<std::int32_t>(std::max<std::int64_t>(floor_div_subpixel(min_x - kHalf + kSubpixel - 1), 0));
+    t.min_y = static_cast<std::int32_t>(std::max<std::int64_t>(floor_div_subpixel(min_y - kHalf + kSubpixel - 1), 0));
+    t.max_x = static_cast<std::int32_t>(std::min<std::int64_t>(floor_div_subpixel(max_x - kHalf), frame_.width - 1));
+    t.max_y = static_cast<std::int32_t>(std::min<std::int64_t>(floor_div_subpixel(max_y - kHalf), frame_.height - 1));
     if (t.min_x > t.max_x || t.min_y > t.max_y) return false;
+    t.narrow = max_x - min_x < 8 * kSubpixel;
 
     for (int e = 0; e < 3; ++e) {
       const ScreenVertex& a = v[e];
@@ -230,7 +228,7 @@ class ChunkBuilder {
     }
     if (!binned) return false;
     chunk_.setups.push_back(t);
-    chunk_.attributes.push_back(attributes);
+    chunk_.attributes.push_back(make_attributes(vertex, material));
     ++chunk_.rasterized;
     return true;
   }

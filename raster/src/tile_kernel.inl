@@ -97,9 +97,13 @@ inline void raster_block(const TriangleSetup& t, int bx, int by, int x0, int x1,
   const m8 in_x = (lane_x > splat_i(x0 - 1)) & (lane_x < splat_i(x1 + 1));
   const f32x8 id_lanes = bitcast_f(splat_i(static_cast<std::int32_t>(id)));
 
-  for (int j = 0; j < kBlockSize; ++j) {
+  // Only the block's rows inside the triangle's (tile-clamped) bounding box.
+  const int j0 = y0 > by ? y0 - by : 0;
+  const int j1 = y1 < by + kBlockSize - 1 ? y1 - by : kBlockSize - 1;
+  for (int c = 0; c < crossing; ++c) edge_row[c] = edge_row[c] + edge_dy[c] * splat_i(j0);
+  for (int j = j0; j <= j1; ++j) {
     const int y = by + j;
-    if (y >= y0 && y <= y1) {
+    {
       m8 covered = in_x;
       for (int c = 0; c < crossing; ++c) covered = covered & ge_zero(edge_row[c]);
       if (any(covered)) {
@@ -119,6 +123,50 @@ inline void raster_block(const TriangleSetup& t, int bx, int by, int x0, int x1,
       }
     }
     for (int c = 0; c < crossing; ++c) edge_row[c] = edge_row[c] + edge_dy[c];
+  }
+}
+
+// Rows y0..y1 of a narrow triangle, as one 8-pixel span per row starting at span_x. Narrow
+// triangles have x deltas under 8 pixels, which bounds every edge value in the span to int32.
+template <bool kCountFragments>
+inline void raster_span_rows(const TriangleSetup& t, int span_x, int x0, int x1, int y0, int y1,
+                             std::uint32_t id, RasterTargets& targets) {
+  i32x8 edge[3];
+  i32x8 edge_dy[3];
+  for (int e = 0; e < 3; ++e) {
+    const std::int64_t at = t.edge_origin[e] + (static_cast<std::int64_t>(t.step_x[e]) * span_x +
+                                                static_cast<std::int64_t>(t.step_y[e]) * y0) * kSubpixel;
+    edge[e] = splat_i(static_cast<std::int32_t>(floor_div_subpixel(at))) + iota_i() * splat_i(t.step_x[e]);
+    edge_dy[e] = splat_i(t.step_y[e]);
+  }
+  const double depth_start = t.depth_origin + t.depth_dx * span_x + t.depth_dy * y0;
+  const f32x8 depth_lanes = iota_f() * splat(static_cast<float>(t.depth_dx));
+  const float depth_step_y = static_cast<float>(t.depth_dy);
+  const float depth_base = static_cast<float>(depth_start);
+  const i32x8 lane_x = iota_i() + splat_i(span_x);
+  const m8 in_x = (lane_x > splat_i(x0 - 1)) & (lane_x < splat_i(x1 + 1));
+  const f32x8 id_lanes = bitcast_f(splat_i(static_cast<std::int32_t>(id)));
+  for (int y = y0; y <= y1; ++y) {
+    const m8 covered = in_x & ge_zero(edge[0]) & ge_zero(edge[1]) & ge_zero(edge[2]);
+    if (any(covered)) {
+      const std::size_t offset = static_cast<std::size_t>(y) * targets.stride + span_x;
+      if constexpr (kCountFragments) {
+        for (int mask = bits(covered); mask != 0; mask &= mask - 1) {
+          std::uint16_t& count = targets.fragments[offset + static_cast<std::size_t>(__builtin_ctz(static_cast<unsigned>(mask)))];
+          if (count != 0xFFFF) ++count;
+        }
+      }
+      float* depth_ptr = targets.inv_w.data() + offset;
+      float* id_ptr = reinterpret_cast<float*>(targets.ids.data() + offset);
+      const f32x8 depth = splat(depth_base + depth_step_y * static_cast<float>(y - y0)) + depth_lanes;
+      const f32x8 stored = load(depth_ptr);
+      const m8 pass = covered & (depth > stored);
+      store(depth_ptr, select(pass, depth, stored));
+      store(id_ptr, select(pass, id_lanes, load(id_ptr)));
+    }
+    edge[0] = edge[0] + edge_dy[0];
+    edge[1] = edge[1] + edge_dy[1];
+    edge[2] = edge[2] + edge_dy[2];
   }
 }
 
@@ -143,8 +191,7 @@ inline void raster_tile(const std::vector<Chunk>& chunks, int tx, int ty, Raster
     }
   }
 
-  for (std::size_t c = 0; c < chunks.size(); ++c) {
-    const Chunk& chunk = chunks[c];
+  for (const Chunk& chunk : chunks) {
     for (std::uint32_t k = chunk.bin_start[tile]; k < chunk.bin_start[tile + 1]; ++k) {
       const std::uint16_t local = chunk.bin_items[k];
       const TriangleSetup& t = chunk.setups[local];
@@ -152,11 +199,48 @@ inline void raster_tile(const std::vector<Chunk>& chunks, int tx, int ty, Raster
       const int y0 = t.min_y > tile_y0 ? t.min_y : tile_y0;
       const int x1 = t.max_x < tile_x0 + kTileSize - 1 ? t.max_x : tile_x0 + kTileSize - 1;
       const int y1 = t.max_y < tile_y0 + kTileSize - 1 ? t.max_y : tile_y0 + kTileSize - 1;
-      const std::uint32_t id = (static_cast<std::uint32_t>(c) << 16) | local;
+      const std::uint32_t id = chunk.first_id + local;
+      if (t.narrow) {
+        // At most 8 pixels wide: one 8-lane span per row, kept inside this tile.
+        const int span_x = x0 < tile_x0 + kTileSize - kLanes ? x0 : tile_x0 + kTileSize - kLanes;
+        raster_span_rows<kCountFragments>(t, span_x, x0, x1, y0, y1, id, targets);
+        continue;
+      }
       for (int by = y0 & ~(kBlockSize - 1); by <= y1; by += kBlockSize) {
         for (int bx = x0 & ~(kBlockSize - 1); bx <= x1; bx += kBlockSize) {
           raster_block<kCountFragments>(t, bx, by, x0, x1, y0, y1, id, targets);
         }
+      }
+    }
+  }
+}
+
+// ---- resolve ------------------------------------------------------------------------------
+
+// Linear depth = 1 / (1/w) and gathered face normals for one tile; background gets 0. Output
+// rows are tight (stride = width): the last group of a row is stored masked, since the next
+// row's pixels may belong to another thread's tile.
+inline void resolve_tile(const RasterTargets& targets, const FlatAttributes& attributes, int tx, int ty,
+                         float* depth, float* normal_x, float* normal_y, float* normal_z) {
+  const int width = targets.width;
+  const int x0 = tx * kTileSize, y0 = ty * kTileSize;
+  const int x1 = x0 + kTileSize < width ? x0 + kTileSize : width;
+  const int y1 = y0 + kTileSize < targets.height ? y0 + kTileSize : targets.height;
+  const bool written = targets.tile_written[static_cast<std::size_t>(ty) * targets.tiles_x + tx] != 0;
+  const i32x8 background = splat_i(static_cast<std::int32_t>(kBackgroundId));
+  for (int y = y0; y < y1; ++y) {
+    const std::size_t src = static_cast<std::size_t>(y) * targets.stride;
+    const std::size_t dst = static_cast<std::size_t>(y) * width;
+    for (int x = x0; x < x1; x += kLanes) {
+      const m8 lanes = mask_first(x1 - x);
+      const i32x8 id = written ? load_i(reinterpret_cast<const std::int32_t*>(targets.ids.data() + src + x)) : background;
+      const m8 drawn = !(id == background);
+      const f32x8 inv_w = written ? load(targets.inv_w.data() + src + x) : splat(1.0f);
+      store_masked(depth + dst + x, lanes, select(drawn, splat(1.0f) / inv_w, splat(0.0f)));
+      if (normal_x != nullptr) {
+        store_masked(normal_x + dst + x, lanes, gather(attributes.normal_x.data(), id, drawn));
+        store_masked(normal_y + dst + x, lanes, gather(attributes.normal_y.data(), id, drawn));
+        store_masked(normal_z + dst + x, lanes, gather(attributes.normal_z.data(), id, drawn));
       }
     }
   }
