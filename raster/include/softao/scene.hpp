@@ -26,6 +26,10 @@ struct Mesh {
   std::vector<glm::vec3> positions;  // mesh space
   std::vector<std::uint32_t> indices;  // 3 per triangle, each < positions.size()
   std::uint32_t material = 0;          // index into Scene::materials
+  // Baked ambient occlusion per vertex (k_A in [0, 1]), aligned with `positions`; empty when the
+  // mesh has none. Filled by the glTF loader from a `_AO` attribute (or COLOR_0's red channel)
+  // and by `softao bake`; only `--ao baked` reads it.
+  std::vector<float> vertex_ao;
   std::size_t triangle_count() const { return indices.size() / 3; }
 };
 
