@@ -1,0 +1,85 @@
+// softao — input checks shared by the AO passes and the blur.
+#pragma once
+#include <cmath>
+#include <cstdint>
+#include <limits>
+#include <string>
+
+#include "softao/gbuffer.hpp"
+#include "softao/status.hpp"
+
+namespace softao::ao_detail {
+
+inline bool is_foreground_depth(float depth) {
+  return std::isfinite(depth) && depth > 0.0f;
+}
+
+inline std::string describe(float value) {
+  return std::to_string(value);
+}
+
+// The G-buffer's depth plane matches its size, the size fits 32-bit sample indices, and (when
+// asked) the normal planes are there.
+inline Status check_gbuffer(const char* pass, const GBuffer& gbuffer, bool need_normals) {
+  const std::string who = std::string(pass) + ": ";
+  if (gbuffer.width < 0 || gbuffer.height < 0) {
+    return Status::error(who + "G-buffer size " + std::to_string(gbuffer.width) + "x" +
+                         std::to_string(gbuffer.height) + " is negative");
+  }
+  if (gbuffer.pixel_count() > static_cast<std::size_t>(std::numeric_limits<std::int32_t>::max())) {
+    return Status::error(who + "G-buffer " + std::to_string(gbuffer.width) + "x" +
+                         std::to_string(gbuffer.height) + " has more than 2^31-1 pixels");
+  }
+  if (gbuffer.depth.size() != gbuffer.pixel_count()) {
+    return Status::error(who + "G-buffer depth holds " + std::to_string(gbuffer.depth.size()) +
+                         " values for " + std::to_string(gbuffer.pixel_count()) + " pixels");
+  }
+  if (need_normals && gbuffer.pixel_count() > 0 &&
+      (!gbuffer.has_normals() || gbuffer.normal_y.size() != gbuffer.pixel_count() ||
+       gbuffer.normal_z.size() != gbuffer.pixel_count())) {
+    return Status::error(who + "G-buffer normals are missing (resolve GBufferChannels::normals)");
+  }
+  return Status();
+}
+
+inline Status check_projection(const char* pass, const GBuffer& gbuffer,
+                               const Projection& projection) {
+  const std::string who = std::string(pass) + ": ";
+  if (projection.width != gbuffer.width || projection.height != gbuffer.height) {
+    return Status::error(who + "projection size " + std::to_string(projection.width) + "x" +
+                         std::to_string(projection.height) + " differs from the G-buffer's " +
+                         std::to_string(gbuffer.width) + "x" + std::to_string(gbuffer.height));
+  }
+  const auto positive = [](float v) { return std::isfinite(v) && v > 0.0f; };
+  if (!positive(projection.tan_half_fov_x) || !positive(projection.tan_half_fov_y)) {
+    return Status::error(who + "projection tan_half_fov " + describe(projection.tan_half_fov_x) +
+                         ", " + describe(projection.tan_half_fov_y) + " must be finite and > 0");
+  }
+  return Status();
+}
+
+inline Status check_radius(const char* pass, float radius) {
+  if (!std::isfinite(radius) || radius <= 0.0f) {
+    return Status::error(std::string(pass) + ": radius " + describe(radius) +
+                         " must be finite and > 0");
+  }
+  return Status();
+}
+
+inline Status check_non_negative(const char* pass, const char* name, float value) {
+  if (!std::isfinite(value) || value < 0.0f) {
+    return Status::error(std::string(pass) + ": " + name + " " + describe(value) +
+                         " must be finite and >= 0");
+  }
+  return Status();
+}
+
+inline Status check_int_range(const char* pass, const char* name, int value, int lo, int hi) {
+  if (value < lo || value > hi) {
+    return Status::error(std::string(pass) + ": " + name + " " + std::to_string(value) +
+                         " is outside [" + std::to_string(lo) + ", " + std::to_string(hi) + "]");
+  }
+  return Status();
+}
+
+}  // namespace softao::ao_detail

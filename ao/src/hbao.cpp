@@ -1,0 +1,109 @@
+// softao — horizon-based ambient occlusion (Bavoil & Sainz 2008): setup and dispatch.
+#include <cmath>
+#include <numbers>
+
+#include "ao_common_internal.hpp"
+#include "hbao_internal.hpp"
+#include "softao/ao.hpp"
+
+namespace softao {
+namespace {
+
+constexpr const char* kPass = "hbao";
+
+Status check_settings(const HbaoSettings& s) {
+  if (Status st = ao_detail::check_radius(kPass, s.radius); !st) return st;
+  if (Status st = ao_detail::check_int_range(kPass, "directions", s.directions, 1,
+                                             hbao_detail::kMaxDirections);
+      !st) {
+    return st;
+  }
+  if (Status st = ao_detail::check_int_range(kPass, "steps", s.steps, 1, 64); !st) return st;
+  if (!std::isfinite(s.angle_bias) || s.angle_bias < 0.0f ||
+      s.angle_bias >= std::numbers::pi_v<float> / 2) {
+    return Status::error(std::string(kPass) + ": angle_bias " + ao_detail::describe(s.angle_bias) +
+                         " is outside [0, pi/2)");
+  }
+  if (Status st = ao_detail::check_non_negative(kPass, "attenuation", s.attenuation); !st)
+    return st;
+  return ao_detail::check_non_negative(kPass, "contrast", s.contrast);
+}
+
+void fill_noise(hbao_detail::KernelParams& p) {
+  const double two_pi = 2.0 * std::numbers::pi;
+  for (int tile_y = 0; tile_y < noise::kTileSize; ++tile_y) {
+    for (int lane = 0; lane < 8; ++lane) {
+      const int i = noise::tile_index(lane, tile_y);
+      const auto k = static_cast<std::uint32_t>(2 * i);
+      const double phi = static_cast<double>(noise::uniform(k)) * two_pi / p.directions;
+      p.noise_cos[tile_y][lane] = static_cast<float>(std::cos(phi));
+      p.noise_sin[tile_y][lane] = static_cast<float>(std::sin(phi));
+      p.noise_jitter[tile_y][lane] = noise::uniform(k + 1);
+    }
+  }
+}
+
+hbao_detail::KernelParams make_params(const GBuffer& gbuffer, const Projection& projection,
+                                      const HbaoSettings& s) {
+  hbao_detail::KernelParams p;
+  p.depth = gbuffer.depth.data();
+  p.normal_x = gbuffer.normal_x.data();
+  p.normal_y = gbuffer.normal_y.data();
+  p.normal_z = gbuffer.normal_z.data();
+  p.width = gbuffer.width;
+  p.height = gbuffer.height;
+  const auto w = static_cast<float>(gbuffer.width);
+  const auto h = static_cast<float>(gbuffer.height);
+  p.two_over_width = 2.0f / w;
+  p.two_over_height = 2.0f / h;
+  p.tan_half_fov_x = projection.tan_half_fov_x;
+  p.tan_half_fov_y = projection.tan_half_fov_y;
+  p.ray_step_x = 2.0f * projection.tan_half_fov_x / w;
+  p.ray_step_y = -2.0f * projection.tan_half_fov_y / h;  // image y runs down, view y up
+  p.focal_pixels = 0.5f * h / projection.tan_half_fov_y;
+  p.radius = s.radius;
+  p.radius_squared = s.radius * s.radius;
+  p.inv_radius_squared = 1.0f / p.radius_squared;
+  p.sin_bias = std::sin(s.angle_bias);
+  p.cos_bias = std::cos(s.angle_bias);
+  p.scale = s.contrast * s.attenuation / static_cast<float>(s.directions);
+  p.directions = s.directions;
+  p.steps = s.steps;
+  for (int d = 0; d < s.directions; ++d) {
+    const double angle = 2.0 * std::numbers::pi * d / s.directions;
+    p.direction_cos[d] = static_cast<float>(std::cos(angle));
+    p.direction_sin[d] = static_cast<float>(std::sin(angle));
+  }
+  fill_noise(p);
+  return p;
+}
+
+}  // namespace
+
+Status compute_hbao(Context& context, const GBuffer& gbuffer, const Projection& projection,
+                    const HbaoSettings& settings, std::vector<float>& ao) {
+  if (Status st = check_settings(settings); !st) return st;
+  if (Status st = ao_detail::check_gbuffer(kPass, gbuffer, true); !st) return st;
+  if (Status st = ao_detail::check_projection(kPass, gbuffer, projection); !st) return st;
+  ao.assign(gbuffer.pixel_count(), 1.0f);
+  if (gbuffer.pixel_count() == 0) return Status();
+
+  const hbao_detail::KernelParams params = make_params(gbuffer, projection, settings);
+  const bool avx2 = context.simd() == SimdPath::kAvx2;
+  float* out = ao.data();
+  const auto width = static_cast<std::size_t>(gbuffer.width);
+  // One index per row: the split never depends on the thread count.
+  context.pool().parallel_for(static_cast<std::size_t>(gbuffer.height),
+                              [&](std::size_t row, int /*worker*/) {
+                                const int y = static_cast<int>(row);
+                                float* out_row = out + row * width;
+                                if (avx2) {
+                                  hbao_avx2::hbao_row(params, y, out_row);
+                                } else {
+                                  hbao_scalar::hbao_row(params, y, out_row);
+                                }
+                              });
+  return Status();
+}
+
+}  // namespace softao

@@ -1,0 +1,53 @@
+// softao — HBAO kernel interface shared by hbao.cpp and the two kernel translation units.
+#pragma once
+#include "noise_internal.hpp"
+
+namespace softao::hbao_detail {
+
+inline constexpr int kMaxDirections = 64;
+// A projected radius is capped here: every sample is off any image long before, and the cap
+// keeps sample positions finite for absurd radii or depths near zero.
+inline constexpr float kMaxRadiusPixels = 1e9f;
+
+// Everything the kernel needs, precomputed once per call (no transcendentals in the kernel).
+struct KernelParams {
+  const float* depth = nullptr;     // linear depth, 0 / non-finite / negative = background
+  const float* normal_x = nullptr;  // view-space face normal, planar
+  const float* normal_y = nullptr;
+  const float* normal_z = nullptr;
+  int width = 0;
+  int height = 0;
+  float two_over_width = 0.0f;   // 2 / W: pixel centre to NDC x
+  float two_over_height = 0.0f;  // 2 / H
+  float tan_half_fov_x = 1.0f;
+  float tan_half_fov_y = 1.0f;
+  float ray_step_x = 0.0f;    // change of the eye ray (z = -1) per pixel along image +x
+  float ray_step_y = 0.0f;    // ... per pixel along image +y (y down), so negative
+  float focal_pixels = 0.0f;  // pixels spanned by one world unit at depth 1: (H/2) / tan
+  float radius = 0.0f;
+  float radius_squared = 0.0f;
+  float inv_radius_squared = 0.0f;
+  float sin_bias = 0.0f;
+  float cos_bias = 1.0f;
+  float scale = 0.0f;  // contrast * attenuation / directions
+  int directions = 1;
+  int steps = 1;
+  float direction_cos[kMaxDirections] = {};  // base direction 2*pi*d/Nd, image coordinates
+  float direction_sin[kMaxDirections] = {};
+  // The 4x4 noise tile laid out per row class (y & 3) for 8 lanes whose first x is a multiple
+  // of 8, so lane l sits at x & 3 == l & 3.
+  float noise_cos[noise::kTileSize][8] = {};  // cos of the per-pixel rotation phi
+  float noise_sin[noise::kTileSize][8] = {};
+  float noise_jitter[noise::kTileSize][8] = {};  // first-step jitter in [0, 1)
+};
+
+}  // namespace softao::hbao_detail
+
+namespace softao::hbao_scalar {
+// Writes k_A for row y (width floats at out_row).
+void hbao_row(const hbao_detail::KernelParams& params, int y, float* out_row);
+}  // namespace softao::hbao_scalar
+
+namespace softao::hbao_avx2 {
+void hbao_row(const hbao_detail::KernelParams& params, int y, float* out_row);
+}  // namespace softao::hbao_avx2

@@ -1,0 +1,10 @@
+// softao — SSAO kernel, AVX2 path (this file alone is compiled with -mavx2 -mfma).
+#include <cstddef>
+
+#include "ssao_internal.hpp"
+#include "vec8_avx2.hpp"
+
+namespace softao::ssao_avx2 {
+using namespace simd_avx2;
+#include "ssao_kernel.inl"
+}  // namespace softao::ssao_avx2

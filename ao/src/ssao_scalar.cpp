@@ -1,0 +1,10 @@
+// softao — SSAO kernel, scalar reference path (any CPU).
+#include <cstddef>
+
+#include "ssao_internal.hpp"
+#include "vec8_scalar.hpp"
+
+namespace softao::ssao_scalar {
+using namespace simd_scalar;
+#include "ssao_kernel.inl"
+}  // namespace softao::ssao_scalar
