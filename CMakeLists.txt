@@ -17,9 +17,14 @@ option(SOFTAO_BUILD_BENCHMARKS "Build the Google Benchmark programs" ON)
 option(SOFTAO_WITH_EMBREE "Build ray-traced reference AO when Embree 3 is found" ON)
 option(SOFTAO_WITH_SDL2 "Build the interactive viewer when SDL2 is found" ON)
 option(SOFTAO_WERROR "Treat warnings as errors" OFF)
+option(SOFTAO_FUZZ "Build the libFuzzer targets tests/fuzz/fuzz_* (clang only)" OFF)
+option(SOFTAO_SKIP_LARGE_TESTS "Leave out the largest-image test cases (sanitizer builds)" OFF)
 
 include(cmake/SoftaoWarnings.cmake)
 include(cmake/SoftaoSanitizers.cmake)
+if(SOFTAO_FUZZ)  # coverage for libFuzzer on every target, so the parser (tinygltf) is instrumented
+  add_compile_options(-fsanitize=fuzzer-no-link)
+endif()
 include(cmake/SoftaoKernels.cmake)
 
 find_package(Threads REQUIRED)

@@ -12,6 +12,7 @@ add_library(softao_ao
   src/blur_scalar.cpp
   src/blur_avx2.cpp
   src/frame.cpp
+  src/metrics.cpp
 )
 add_library(softao::ao ALIAS softao_ao)
 set_target_properties(softao_ao PROPERTIES OUTPUT_NAME softao_ao EXPORT_NAME ao
@@ -22,3 +23,13 @@ target_include_directories(softao_ao
 target_link_libraries(softao_ao PUBLIC softao_raster
   PRIVATE $<BUILD_INTERFACE:softao_simd> $<BUILD_INTERFACE:softao_warnings>)
 softao_kernel_flags(softao_ao)
+
+# The ray-traced reference AO (softao::raytrace), only when Embree 3 is installed.
+if(SOFTAO_WITH_EMBREE)
+  find_package(embree 3 CONFIG QUIET GLOBAL)  # GLOBAL: tests and the CLI link it too
+  if(embree_FOUND)
+    add_subdirectory(raytrace)
+  else()
+    message(STATUS "softao: Embree 3 not found; ray-traced reference AO (softao::raytrace) not built")
+  endif()
+endif()

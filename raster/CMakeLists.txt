@@ -33,3 +33,5 @@ target_include_directories(softao_raster SYSTEM PRIVATE ${TINYGLTF_INCLUDE_DIR} 
 target_link_libraries(softao_raster PUBLIC glm::glm Threads::Threads
   PRIVATE $<BUILD_INTERFACE:softao_simd> $<BUILD_INTERFACE:softao_warnings>)
 softao_kernel_flags(softao_raster)
+# GLB writer (softao/gltf_writer.hpp), used by `softao bake`.
+target_sources(softao_raster PRIVATE src/gltf_writer.cpp)

@@ -70,6 +70,9 @@ Status Renderer::render(const Scene& scene, const FrameSettings& settings, Frame
   if (mode == AoMode::kRaytrace && raytracer_ == nullptr) {
     return Status::error("--ao raytrace: no ray tracer is available in this build");
   }
+  if (mode == AoMode::kBaked && raytracer_ == nullptr) {
+    return Status::error("--ao baked: no baked-AO pass was set (make_embree_baked_ao)");
+  }
   timings = FrameTimings{};
   const auto frame_start = std::chrono::steady_clock::now();
 
@@ -121,6 +124,7 @@ Status Renderer::render(const Scene& scene, const FrameSettings& settings, Frame
       break;
     }
     case AoMode::kRaytrace:
+    case AoMode::kBaked:  // the hook interpolates Mesh::vertex_ao instead of casting AO rays
       if (Status s = raytracer_->compute(scene, settings.camera, result.gbuffer, result.projection,
                                          settings.ao.radius, settings.ao.raytrace_samples, result.ao);
           !s) {

@@ -22,7 +22,9 @@
 
 namespace softao {
 
-enum class AoMode { kNone, kSsao, kHbao, kUnsharp, kRaytrace };
+// kBaked shows per-vertex AO (Mesh::vertex_ao, e.g. from `softao bake`), interpolated at each
+// pixel's visible point; it runs through the RayTracedAo hook (softao::make_embree_baked_ao).
+enum class AoMode { kNone, kSsao, kHbao, kUnsharp, kRaytrace, kBaked };
 
 struct AoSettings {
   AoMode mode = AoMode::kHbao;
@@ -85,7 +87,7 @@ class Renderer {
   Renderer(const Renderer&) = delete;
   Renderer& operator=(const Renderer&) = delete;
 
-  // Required for AoMode::kRaytrace; not owned.
+  // Required for AoMode::kRaytrace (and kBaked, with a baked-AO implementation); not owned.
   void set_ray_traced_ao(RayTracedAo* raytracer) { raytracer_ = raytracer; }
 
   // Validates the settings (naming the culprit) and renders one frame into `result`.
