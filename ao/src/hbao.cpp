@@ -60,6 +60,8 @@ hbao_detail::KernelParams make_params(const GBuffer& gbuffer, const Projection& 
   p.tan_half_fov_y = projection.tan_half_fov_y;
   p.ray_step_x = 2.0f * projection.tan_half_fov_x / w;
   p.ray_step_y = -2.0f * projection.tan_half_fov_y / h;  // image y runs down, view y up
+  p.ray_origin_x = (0.5f * p.two_over_width - 1.0f) * projection.tan_half_fov_x;
+  p.ray_origin_y = (1.0f - 0.5f * p.two_over_height) * projection.tan_half_fov_y;
   p.focal_pixels = 0.5f * h / projection.tan_half_fov_y;
   p.radius = s.radius;
   p.radius_squared = s.radius * s.radius;

@@ -23,6 +23,8 @@ struct KernelParams {
   float tan_half_fov_y = 1.0f;
   float ray_step_x = 0.0f;    // change of the eye ray (z = -1) per pixel along image +x
   float ray_step_y = 0.0f;    // ... per pixel along image +y (y down), so negative
+  float ray_origin_x = 0.0f;  // eye ray x at pixel column 0's centre: ray_x(q) = q*step + origin
+  float ray_origin_y = 0.0f;
   float focal_pixels = 0.0f;  // pixels spanned by one world unit at depth 1: (H/2) / tan
   float radius = 0.0f;
   float radius_squared = 0.0f;

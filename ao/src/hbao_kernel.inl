@@ -19,14 +19,6 @@ inline m8 is_foreground(f32x8 depth) {
   return is_finite(depth) & (depth > splat(0.0f));
 }
 
-// View-space ray through a pixel centre for depth 1 (its z is -1): ndc * tan_half_fov.
-inline f32x8 ray_x(const KernelParams& p, f32x8 centre_x) {
-  return (centre_x * splat(p.two_over_width) - splat(1.0f)) * splat(p.tan_half_fov_x);
-}
-inline f32x8 ray_y(const KernelParams& p, f32x8 centre_y) {
-  return (splat(1.0f) - centre_y * splat(p.two_over_height)) * splat(p.tan_half_fov_y);
-}
-
 // The per-pixel state that stays fixed while the directions are marched.
 struct PixelGroup {
   m8 active;                 // foreground with a projected radius of at least one pixel
@@ -51,8 +43,9 @@ inline PixelGroup setup_group(const KernelParams& p, int x0, int y, int count, f
   g.depth = safe_depth;
   g.centre_x = iota_f() + splat(static_cast<float>(x0) + 0.5f);
   g.centre_y = splat(static_cast<float>(y) + 0.5f);
-  g.rx = ray_x(p, g.centre_x);
-  g.ry = ray_y(p, g.centre_y);
+  // Same affine form as the samples' reconstruction, so S at P's own pixel is exactly P.
+  g.rx = fma(iota_f() + splat(static_cast<float>(x0)), splat(p.ray_step_x), splat(p.ray_origin_x));
+  g.ry = fma(splat(static_cast<float>(y)), splat(p.ray_step_y), splat(p.ray_origin_y));
   g.px = g.rx * safe_depth;
   g.py = g.ry * safe_depth;
 
@@ -99,55 +92,94 @@ inline f32x8 initial_sin_horizon(const KernelParams& p, const PixelGroup& g, f32
   return select(cos_h < splat(0.0f), splat(1.0f), sin_h);  // t + bias past pi/2: clamp
 }
 
-// Marches one direction for all lanes; returns the attenuated horizon sum (before W0 / Nd).
-inline f32x8 march_direction(const KernelParams& p, const PixelGroup& g, f32x8 dir_x, f32x8 dir_y) {
-  f32x8 sin_h = initial_sin_horizon(p, g, dir_x, dir_y);
-  f32x8 ao = splat(0.0f);
-  m8 alive = g.active;
-  const f32x8 max_x = splat(static_cast<float>(p.width - 1));
-  const f32x8 max_y = splat(static_cast<float>(p.height - 1));
-  const f32x8 width = splat(static_cast<float>(p.width));
-  const f32x8 height = splat(static_cast<float>(p.height));
-  const i32x8 stride = splat_i(p.width);
+// Distance in pixels along (dir_x, dir_y) from the pixel centre to the image border: samples at
+// or beyond it are off screen, and so is every later one on the same ray.
+inline f32x8 distance_to_border(const KernelParams& p, const PixelGroup& g, f32x8 dir_x, f32x8 dir_y) {
+  const f32x8 zero = splat(0.0f), huge = splat(3.0e38f);
+  const f32x8 to_x = select(dir_x > zero, splat(static_cast<float>(p.width)) - g.centre_x, zero - g.centre_x);
+  const f32x8 to_y = select(dir_y > zero, splat(static_cast<float>(p.height)) - g.centre_y, zero - g.centre_y);
+  const f32x8 tx = select(dir_x == zero, huge, to_x / select(dir_x == zero, splat(1.0f), dir_x));
+  const f32x8 ty = select(dir_y == zero, huge, to_y / select(dir_y == zero, splat(1.0f), dir_y));
+  return min(tx, ty);
+}
+
+// The march state of one direction for all lanes.
+struct March {
+  f32x8 dir_x, dir_y;
+  f32x8 border;       // distance_to_border
+  f32x8 sin_h;        // current horizon
+  f32x8 ao;           // attenuated horizon sum
+  m8 alive;
+};
+
+inline March start_march(const KernelParams& p, const PixelGroup& g, f32x8 dir_x, f32x8 dir_y) {
+  March m;
+  m.dir_x = dir_x;
+  m.dir_y = dir_y;
+  m.border = distance_to_border(p, g, dir_x, dir_y);
+  m.sin_h = initial_sin_horizon(p, g, dir_x, dir_y);
+  m.ao = splat(0.0f);
+  m.alive = g.active;
+  return m;
+}
+
+// One step of one direction. Eye-ray reconstruction is affine in the snapped pixel:
+// ray_x(q + 0.5) = q * ray_step_x + ray_origin_x, evaluated with one FMA (both paths).
+inline void march_step(const KernelParams& p, const PixelGroup& g, f32x8 step, f32x8 distance, March& m) {
+  m.alive = m.alive & (step <= g.step_count) & (distance < m.border);
+  const f32x8 sample_x = fma(m.dir_x, distance, g.centre_x);
+  const f32x8 sample_y = fma(m.dir_y, distance, g.centre_y);
+  // Snap to the pixel holding the point (clamped: the index must stay in the image).
+  const f32x8 qx = floor(min(max(sample_x, splat(0.0f)), splat(static_cast<float>(p.width - 1))));
+  const f32x8 qy = floor(min(max(sample_y, splat(0.0f)), splat(static_cast<float>(p.height - 1))));
+  const i32x8 index = to_int_trunc(qy) * splat_i(p.width) + to_int_trunc(qx);
+  const f32x8 sample_depth = gather(p.depth, index, m.alive);
+  // Background (0), NaN and negative depths fail this; +Inf fails the radius test below.
+  const m8 occluder = m.alive & (sample_depth > splat(0.0f));
+  const f32x8 vx = fma(fma(qx, splat(p.ray_step_x), splat(p.ray_origin_x)), sample_depth, splat(0.0f) - g.px);
+  const f32x8 vy = fma(fma(qy, splat(p.ray_step_y), splat(p.ray_origin_y)), sample_depth, splat(0.0f) - g.py);
+  const f32x8 vz = g.depth - sample_depth;  // S.z - P.z, positive towards the eye
+  const f32x8 distance_squared = fma(vx, vx, fma(vy, vy, vz * vz));
+  const f32x8 sin_s = vz / sqrt(max(distance_squared, splat(1e-30f)));
+  const m8 raise = occluder & (distance_squared < splat(p.radius_squared)) & (sin_s > m.sin_h);
+  const f32x8 falloff = fma(distance_squared, splat(-p.inv_radius_squared), splat(1.0f));
+  m.ao = m.ao + select(raise, falloff * (sin_s - m.sin_h), splat(0.0f));
+  m.sin_h = select(raise, sin_s, m.sin_h);
+}
+
+// Marches kCount directions together: their steps are independent, so interleaving them hides
+// the gather and sqrt/divide latencies of one behind the other. kCount is a compile-time
+// constant so the march states stay in registers.
+template <int kCount>
+inline f32x8 march_directions(const KernelParams& p, const PixelGroup& g, March* m) {
+  const f32x8 jitter_distance = g.jitter * g.step_pixels;
   for (int s = 1; s <= p.steps; ++s) {
     const f32x8 step = splat(static_cast<float>(s));
-    alive = alive & (step <= g.step_count);
-    const f32x8 distance = (step + g.jitter) * g.step_pixels;
-    const f32x8 sample_x = g.centre_x + dir_x * distance;
-    const f32x8 sample_y = g.centre_y + dir_y * distance;
-    // Off screen ends the march for good (later samples lie further out on the same ray).
-    alive = alive & (sample_x >= splat(0.0f)) & (sample_y >= splat(0.0f)) & (sample_x < width) &
-            (sample_y < height);
-    if (!any(alive)) break;
-    // Snap to the pixel holding the point; its centre and depth give S.
-    const f32x8 qx = floor(min(max(sample_x, splat(0.0f)), max_x));
-    const f32x8 qy = floor(min(max(sample_y, splat(0.0f)), max_y));
-    const i32x8 index = to_int_trunc(qy) * stride + to_int_trunc(qx);
-    const f32x8 sample_depth = gather(p.depth, index, alive);
-    const m8 occluder = alive & is_foreground(sample_depth);  // background never occludes
-    const f32x8 vx = ray_x(p, qx + splat(0.5f)) * sample_depth - g.px;
-    const f32x8 vy = ray_y(p, qy + splat(0.5f)) * sample_depth - g.py;
-    const f32x8 vz = g.depth - sample_depth;  // S.z - P.z, positive towards the eye
-    const f32x8 distance_squared = vx * vx + vy * vy + vz * vz;
-    const f32x8 sin_s = vz / sqrt(max(distance_squared, splat(1e-30f)));
-    const m8 raise = occluder & (distance_squared > splat(0.0f)) &
-                     (distance_squared < splat(p.radius_squared)) & (sin_s > sin_h);
-    const f32x8 falloff = splat(1.0f) - distance_squared * splat(p.inv_radius_squared);
-    ao = ao + select(raise, falloff * (sin_s - sin_h), splat(0.0f));
-    sin_h = select(raise, sin_s, sin_h);
+    const f32x8 distance = fma(step, g.step_pixels, jitter_distance);
+    m8 any_alive = m[0].alive;
+    for (int k = 1; k < kCount; ++k) any_alive = any_alive | m[k].alive;
+    if (!any(any_alive)) break;
+    for (int k = 0; k < kCount; ++k) march_step(p, g, step, distance, m[k]);
   }
-  return ao;
+  f32x8 sum = m[0].ao;
+  for (int k = 1; k < kCount; ++k) sum = sum + m[k].ao;
+  return sum;
 }
 
 inline f32x8 hbao_group(const KernelParams& p, const PixelGroup& g) {
   f32x8 sum = splat(0.0f);
-  for (int d = 0; d < p.directions; ++d) {
-    // Base direction rotated by the per-pixel angle, image coordinates (y down).
-    const f32x8 base_cos = splat(p.direction_cos[d]);
-    const f32x8 base_sin = splat(p.direction_sin[d]);
-    const f32x8 dir_x = base_cos * g.rotation_cos - base_sin * g.rotation_sin;
-    const f32x8 dir_y = base_sin * g.rotation_cos + base_cos * g.rotation_sin;
-    sum = sum + march_direction(p, g, dir_x, dir_y);
+  for (int d = 0; d < p.directions; d += 2) {
+    March m[2];
+    const int count = d + 1 < p.directions ? 2 : 1;
+    for (int k = 0; k < count; ++k) {
+      // Base direction rotated by the per-pixel angle, image coordinates (y down).
+      const f32x8 base_cos = splat(p.direction_cos[d + k]);
+      const f32x8 base_sin = splat(p.direction_sin[d + k]);
+      const f32x8 dir_x = base_cos * g.rotation_cos - base_sin * g.rotation_sin;
+      const f32x8 dir_y = base_sin * g.rotation_cos + base_cos * g.rotation_sin;
+      m[k] = start_march(p, g, dir_x, dir_y);
+    }
+    sum = sum + (count == 2 ? march_directions<2>(p, g, m) : march_directions<1>(p, g, m));
   }
   const f32x8 k_a = min(max(splat(1.0f) - splat(p.scale) * sum, splat(0.0f)), splat(1.0f));
   return select(g.active, k_a, splat(1.0f));

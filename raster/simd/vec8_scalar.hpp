@@ -38,6 +38,8 @@ inline f32x8 operator*(f32x8 a, f32x8 b) { SOFTAO_LANES a.v[i] *= b.v[i]; return
 inline f32x8 operator/(f32x8 a, f32x8 b) { SOFTAO_LANES a.v[i] /= b.v[i]; return a; }
 inline f32x8 min(f32x8 a, f32x8 b) { SOFTAO_LANES a.v[i] = a.v[i] < b.v[i] ? a.v[i] : b.v[i]; return a; }
 inline f32x8 max(f32x8 a, f32x8 b) { SOFTAO_LANES a.v[i] = a.v[i] > b.v[i] ? a.v[i] : b.v[i]; return a; }
+// a * b + c with one rounding (fmaf; glibc uses the FMA instruction where the CPU has it).
+inline f32x8 fma(f32x8 a, f32x8 b, f32x8 c) { SOFTAO_LANES a.v[i] = std::fma(a.v[i], b.v[i], c.v[i]); return a; }
 inline f32x8 sqrt(f32x8 a) { SOFTAO_LANES a.v[i] = std::sqrt(a.v[i]); return a; }
 inline f32x8 abs(f32x8 a) { SOFTAO_LANES a.v[i] = std::fabs(a.v[i]); return a; }
 // Rounds to nearest, ties to even (the default MXCSR mode), as vroundps / vcvtps2dq do.
