@@ -22,6 +22,8 @@ add_library(softao_raster
   src/tile_kernel_scalar.cpp
   src/tile_kernel_avx2.cpp
   src/shade.cpp
+  src/shade_scalar.cpp
+  src/shade_avx2.cpp
 )
 add_library(softao::raster ALIAS softao_raster)
 set_target_properties(softao_raster PROPERTIES OUTPUT_NAME softao_raster EXPORT_NAME raster

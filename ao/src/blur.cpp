@@ -1,4 +1,5 @@
 // softao — separable Gaussian / bilateral blur of the AO term: setup and dispatch.
+#include <algorithm>
 #include <cmath>
 
 #include "ao_common_internal.hpp"
@@ -36,6 +37,8 @@ blur_detail::KernelParams make_params(const GBuffer& gbuffer, const BlurSettings
   p.height = gbuffer.height;
   p.radius = s.radius;
   p.sharpness = s.mode == BlurMode::kBilateral ? s.sharpness : 0.0f;
+  // exp(-S d^2) = 2^-(d sqrt(S log2 e))^2: the kernel squares one scaled difference per tap.
+  p.depth_scale = static_cast<float>(std::sqrt(double{p.sharpness} * 1.4426950408889634));
   // sigma = radius / 2: the outermost taps still weigh exp(-2) ~ 0.14.
   const double sigma = 0.5 * s.radius;
   for (int i = 0; i <= s.radius; ++i) {
@@ -44,13 +47,34 @@ blur_detail::KernelParams make_params(const GBuffer& gbuffer, const BlurSettings
   return p;
 }
 
-using RowKernel = void (*)(const blur_detail::KernelParams&, const float*, float*, int);
+using RowsKernel = void (*)(const blur_detail::KernelParams&, const float*, float*, int, int);
+using TileKernel = void (*)(const blur_detail::KernelParams&, const float*, float*, int, int, int,
+                            int);
 
-void run_pass(Context& context, const blur_detail::KernelParams& params, RowKernel kernel,
-              const float* in, float* out) {
-  context.pool().parallel_for(
-      static_cast<std::size_t>(params.height),
-      [&](std::size_t row, int /*worker*/) { kernel(params, in, out, static_cast<int>(row)); });
+std::size_t blocks(int extent, int block) {
+  return static_cast<std::size_t>((extent + block - 1) / block);
+}
+
+void run_x_pass(Context& context, const blur_detail::KernelParams& p, RowsKernel kernel,
+                const float* in, float* out) {
+  using blur_detail::kRowsPerBand;
+  context.pool().parallel_for(blocks(p.height, kRowsPerBand), [&](std::size_t band, int) {
+    const int y_begin = static_cast<int>(band) * kRowsPerBand;
+    kernel(p, in, out, y_begin, std::min(y_begin + kRowsPerBand, p.height));
+  });
+}
+
+void run_y_pass(Context& context, const blur_detail::KernelParams& p, TileKernel kernel,
+                const float* in, float* out) {
+  using blur_detail::kTileColumns;
+  using blur_detail::kTileRows;
+  const std::size_t columns = blocks(p.width, kTileColumns);
+  context.pool().parallel_for(columns * blocks(p.height, kTileRows), [&](std::size_t tile, int) {
+    const int x_begin = static_cast<int>(tile % columns) * kTileColumns;
+    const int y_begin = static_cast<int>(tile / columns) * kTileRows;
+    kernel(p, in, out, x_begin, std::min(x_begin + kTileColumns, p.width), y_begin,
+           std::min(y_begin + kTileRows, p.height));
+  });
 }
 
 }  // namespace
@@ -63,10 +87,10 @@ Status blur_ao(Context& context, const GBuffer& gbuffer, const BlurSettings& set
   const blur_detail::KernelParams params = make_params(gbuffer, settings);
   scratch.resize(ao.size());
   const bool avx2 = context.simd() == SimdPath::kAvx2;
-  const RowKernel row_x = avx2 ? &blur_avx2::blur_row_x : &blur_scalar::blur_row_x;
-  const RowKernel row_y = avx2 ? &blur_avx2::blur_row_y : &blur_scalar::blur_row_y;
-  run_pass(context, params, row_x, ao.data(), scratch.data());
-  run_pass(context, params, row_y, scratch.data(), ao.data());
+  run_x_pass(context, params, avx2 ? &blur_avx2::blur_rows_x : &blur_scalar::blur_rows_x,
+             ao.data(), scratch.data());
+  run_y_pass(context, params, avx2 ? &blur_avx2::blur_tile_y : &blur_scalar::blur_tile_y,
+             scratch.data(), ao.data());
   return Status();
 }
 

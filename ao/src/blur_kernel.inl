@@ -3,15 +3,23 @@
 //   namespace softao::blur_<path> { using namespace simd_<path>; ... }
 // Weight of the tap at offset i with depth z_i around a centre of depth z_c:
 //   spatial[|i|] * exp(-sharpness * ((z_i - z_c) / z_c)^2)
+// evaluated as spatial[|i|] * 2^-y with y = ((z_i - z_c) * sqrt(sharpness * log2 e) / z_c)^2.
 // Background and off-image taps weigh 0; background centres pass through untouched.
+// Both passes walk 8 adjacent pixels of one row with contiguous loads; the y pass works on
+// tiles so the 2r + 1 rows it reads stay in L1.
 
 namespace {
 
 using blur_detail::KernelParams;
 
-inline m8 is_foreground(f32x8 depth) {
-  return is_finite(depth) & (depth > splat(0.0f));
-}
+// Weights below 2^-64 (relative to the centre's 1, so far below float rounding) count as 0;
+// keeps 2^-n a normal float.
+constexpr float kCutoff = 64.0f;
+
+// kGaussian: sharpness 0. kBilateral: any sharpness > 0. kBilateralSharp: sharpness * log2 e
+// >= 1.5 kCutoff, where a tap of depth <= 0 has y >= sharpness * log2 e and so fails the
+// cutoff by itself (as do NaN and +-inf): one compare tells foreground taps.
+enum Mode { kGaussian, kBilateral, kBilateralSharp };
 
 // Eight floats row[start .. start+7]; lanes outside [0, width) read as 0 (= background depth).
 inline f32x8 load_span(const float* row, int start, int width) {
@@ -21,43 +29,41 @@ inline f32x8 load_span(const float* row, int start, int width) {
   return gather(row, index, inside);
 }
 
-// exp(x) for x <= 0 from +, *, round and exponent bits only (Cephes expf polynomial, relative
-// error ~2e-7), so both SIMD paths round identically; exp(0) is exactly 1.
-inline f32x8 exp_non_positive(f32x8 x) {
-  x = max(x, splat(-87.0f));  // below that the result is a denormal, flushed anyway
-  const f32x8 n = round(x * splat(1.44269504088896341f));
-  const f32x8 r = (x - n * splat(0.693359375f)) - n * splat(-2.12194440e-4f);
-  f32x8 poly = splat(1.9875691500e-4f);
-  poly = poly * r + splat(1.3981999507e-3f);
-  poly = poly * r + splat(8.3334519073e-3f);
-  poly = poly * r + splat(4.1665795894e-2f);
-  poly = poly * r + splat(1.6666665459e-1f);
-  poly = poly * r + splat(5.0000001201e-1f);
-  const f32x8 e = (poly * (r * r) + r) + splat(1.0f);
-  const f32x8 two_to_n = bitcast_f(shl(to_int_trunc(n) + splat_i(127), 23));
-  return e * two_to_n;
+// Contiguous load where the caller knows the span is inside the row.
+template <bool kInterior>
+inline f32x8 fetch(const float* row, int start, int width) {
+  if constexpr (kInterior) {
+    static_cast<void>(width);
+    return load(row + start);
+  } else {
+    return load_span(row, start, width);
+  }
 }
 
-// Accumulates one tap (ao and depth of the tap for all lanes).
+// 2^-y for y in [0, kCutoff], branch-free, from +, *, round and exponent bits only (Cephes
+// exp2f polynomial on [-0.5, 0.5], relative error ~2e-7), so both SIMD paths round identically;
+// 2^-0 is exactly 1.
+inline f32x8 exp2_negative(f32x8 y) {
+  const f32x8 n = round(y);
+  const f32x8 f = n - y;  // in [-0.5, 0.5]
+  f32x8 poly = splat(1.535336188319500e-4f);
+  poly = poly * f + splat(1.339887440266574e-3f);
+  poly = poly * f + splat(9.618437357674640e-3f);
+  poly = poly * f + splat(5.550332471162809e-2f);
+  poly = poly * f + splat(2.402264791363012e-1f);
+  poly = poly * f + splat(6.931472028550421e-1f);
+  poly = poly * f + splat(1.0f);
+  const f32x8 two_to_minus_n = bitcast_f(shl(splat_i(127) - to_int_trunc(n), 23));
+  return poly * two_to_minus_n;
+}
+
 struct Accumulator {
   f32x8 sum;
   f32x8 weight_sum;
 };
 
-inline void add_tap(const KernelParams& p, Accumulator& acc, f32x8 centre_depth, f32x8 depth_scale,
-                    float spatial, f32x8 tap_ao, f32x8 tap_depth) {
-  const m8 valid = is_foreground(tap_depth);
-  f32x8 weight = splat(spatial);
-  if (p.sharpness > 0.0f) {
-    const f32x8 dz = tap_depth - centre_depth;
-    weight = weight * exp_non_positive(splat(0.0f) - dz * dz * depth_scale);
-  }
-  weight = select(valid, weight, splat(0.0f));
-  acc.sum = acc.sum + select(valid, weight * tap_ao, splat(0.0f));
-  acc.weight_sum = acc.weight_sum + weight;
-}
-
-// The centre tap and the depth scale sharpness / z_c^2 for a group.
+// The centre tap of a group: foreground lanes, depth (1 for background lanes) and the depth
+// scale sqrt(sharpness * log2 e) / z_c, computed once per pixel.
 struct Centre {
   m8 foreground;
   f32x8 depth;
@@ -65,69 +71,159 @@ struct Centre {
   f32x8 ao;
 };
 
+template <bool kInterior>
 inline Centre load_centre(const KernelParams& p, const float* in_row, const float* depth_row,
                           int x0) {
   Centre c;
-  const f32x8 depth = load_span(depth_row, x0, p.width);
-  c.foreground = is_foreground(depth);
+  const f32x8 depth = fetch<kInterior>(depth_row, x0, p.width);
+  c.foreground = is_finite(depth) & (depth > splat(0.0f));
   c.depth = select(c.foreground, depth, splat(1.0f));
-  c.depth_scale = splat(p.sharpness) / (c.depth * c.depth);
-  c.ao = load_span(in_row, x0, p.width);
+  c.depth_scale = splat(p.depth_scale) / c.depth;
+  c.ao = fetch<kInterior>(in_row, x0, p.width);
   return c;
 }
 
-inline void store_group(float* out_row, int x0, int width, const Centre& c,
-                        const Accumulator& acc) {
-  const f32x8 blurred = select(c.foreground, acc.sum / acc.weight_sum, c.ao);
+// One tap for all lanes. A tap is foreground iff 0 < z_i < inf (NaN fails z_i > 0); in the
+// bilateral case +inf gives y = inf and fails y < kCutoff, so one compare covers both.
+template <int kMode>
+inline void add_tap(Accumulator& acc, const Centre& c, f32x8 spatial, f32x8 tap_ao,
+                    f32x8 tap_depth) {
+  const f32x8 zero = splat(0.0f);
+  f32x8 weight;
+  m8 valid;
+  if constexpr (kMode != kGaussian) {
+    const f32x8 q = (tap_depth - c.depth) * c.depth_scale;
+    const f32x8 y = q * q;
+    valid = y < splat(kCutoff);
+    if constexpr (kMode == kBilateral) valid = valid & (tap_depth > zero);
+    weight = spatial * exp2_negative(min(y, splat(kCutoff)));  // min: NaN lanes -> kCutoff
+  } else {
+    static_cast<void>(c);
+    valid = (tap_depth > zero) & (tap_depth < splat(__builtin_inff()));
+    weight = spatial;
+  }
+  weight = select(valid, weight, zero);
+  acc.sum = acc.sum + select(valid, weight * tap_ao, zero);  // a background AO never enters
+  acc.weight_sum = acc.weight_sum + weight;
+}
+
+inline void store_group(float* out_row, int x0, int width, const Centre& c, f32x8 blurred) {
+  const f32x8 result = select(c.foreground, blurred, c.ao);
   const int count = width - x0 < kLanes ? width - x0 : kLanes;
   if (count == kLanes) {
-    store(out_row + x0, blurred);
+    store(out_row + x0, result);
   } else {
-    store_masked(out_row + x0, mask_first(count), blurred);
+    store_masked(out_row + x0, mask_first(count), result);
   }
+}
+
+// x pass, one group of 8 pixels; kInterior: all taps x0 - r .. x0 + 7 + r inside the row.
+template <int kMode, bool kInterior>
+inline void blur_group_x(const KernelParams& p, const float* in_row, const float* depth_row,
+                         float* out_row, int x0) {
+  const Centre c = load_centre<kInterior>(p, in_row, depth_row, x0);
+  if (!any(c.foreground)) {
+    store_group(out_row, x0, p.width, c, c.ao);
+    return;
+  }
+  Accumulator acc{c.ao, splat(1.0f)};  // centre weight 1 (spatial 1, depth term 1)
+  for (int i = 1; i <= p.radius; ++i) {
+    const f32x8 spatial = splat(p.spatial[i]);
+    add_tap<kMode>(acc, c, spatial, fetch<kInterior>(in_row, x0 - i, p.width),
+                        fetch<kInterior>(depth_row, x0 - i, p.width));
+    add_tap<kMode>(acc, c, spatial, fetch<kInterior>(in_row, x0 + i, p.width),
+                        fetch<kInterior>(depth_row, x0 + i, p.width));
+  }
+  store_group(out_row, x0, p.width, c, acc.sum / acc.weight_sum);
+}
+
+template <int kMode>
+void blur_rows_x_impl(const KernelParams& p, const float* in, float* out, int y_begin,
+                      int y_end) {
+  const auto width = static_cast<std::size_t>(p.width);
+  const int interior_begin = (p.radius + kLanes - 1) / kLanes * kLanes;
+  const int interior_end = p.width - kLanes - p.radius;  // last x0 with all taps inside
+  for (int y = y_begin; y < y_end; ++y) {
+    const std::size_t row = static_cast<std::size_t>(y) * width;
+    const float* in_row = in + row;
+    const float* depth_row = p.depth + row;
+    float* out_row = out + row;
+    for (int x0 = 0; x0 < p.width; x0 += kLanes) {
+      if (x0 >= interior_begin && x0 <= interior_end) {
+        blur_group_x<kMode, true>(p, in_row, depth_row, out_row, x0);
+      } else {
+        blur_group_x<kMode, false>(p, in_row, depth_row, out_row, x0);
+      }
+    }
+  }
+}
+
+// y pass, one group of 8 pixels of row y; kInterior: the 8 columns are inside the image.
+// Taps alternate -i, +i as in the x pass; rows off the image are skipped for all lanes.
+template <int kMode, bool kInterior>
+inline void blur_group_y(const KernelParams& p, const float* in, float* out, int x0, int y) {
+  const auto width = static_cast<std::size_t>(p.width);
+  const std::size_t row = static_cast<std::size_t>(y) * width;
+  const Centre c = load_centre<kInterior>(p, in + row, p.depth + row, x0);
+  if (!any(c.foreground)) {
+    store_group(out + row, x0, p.width, c, c.ao);
+    return;
+  }
+  const int up = y < p.radius ? y : p.radius;
+  const int down = p.height - 1 - y < p.radius ? p.height - 1 - y : p.radius;
+  Accumulator acc{c.ao, splat(1.0f)};
+  for (int i = 1; i <= p.radius; ++i) {
+    const f32x8 spatial = splat(p.spatial[i]);
+    if (i <= up) {
+      const std::size_t tap = row - static_cast<std::size_t>(i) * width;
+      add_tap<kMode>(acc, c, spatial, fetch<kInterior>(in + tap, x0, p.width),
+                          fetch<kInterior>(p.depth + tap, x0, p.width));
+    }
+    if (i <= down) {
+      const std::size_t tap = row + static_cast<std::size_t>(i) * width;
+      add_tap<kMode>(acc, c, spatial, fetch<kInterior>(in + tap, x0, p.width),
+                          fetch<kInterior>(p.depth + tap, x0, p.width));
+    }
+  }
+  store_group(out + row, x0, p.width, c, acc.sum / acc.weight_sum);
+}
+
+template <int kMode>
+void blur_tile_y_impl(const KernelParams& p, const float* in, float* out, int x_begin, int x_end,
+                      int y_begin, int y_end) {
+  for (int y = y_begin; y < y_end; ++y) {
+    for (int x0 = x_begin; x0 < x_end; x0 += kLanes) {
+      if (x0 + kLanes <= p.width) {
+        blur_group_y<kMode, true>(p, in, out, x0, y);
+      } else {
+        blur_group_y<kMode, false>(p, in, out, x0, y);
+      }
+    }
+  }
+}
+
+Mode mode_of(const KernelParams& p) {
+  if (!(p.sharpness > 0.0f)) return kGaussian;
+  return p.depth_scale * p.depth_scale >= 1.5f * kCutoff ? kBilateralSharp : kBilateral;
 }
 
 }  // namespace
 
-void blur_row_x(const KernelParams& p, const float* in, float* out, int y) {
-  const std::size_t row = static_cast<std::size_t>(y) * static_cast<std::size_t>(p.width);
-  const float* in_row = in + row;
-  const float* depth_row = p.depth + row;
-  for (int x0 = 0; x0 < p.width; x0 += kLanes) {
-    const Centre c = load_centre(p, in_row, depth_row, x0);
-    Accumulator acc{c.ao, splat(1.0f)};  // centre weight 1 (spatial 1, depth term 1)
-    if (any(c.foreground)) {
-      for (int i = 1; i <= p.radius; ++i) {
-        for (int sign = -1; sign <= 1; sign += 2) {
-          const int offset = sign * i;
-          add_tap(p, acc, c.depth, c.depth_scale, p.spatial[i],
-                  load_span(in_row, x0 + offset, p.width),
-                  load_span(depth_row, x0 + offset, p.width));
-        }
-      }
-    }
-    store_group(out + row, x0, p.width, c, acc);
+void blur_rows_x(const KernelParams& p, const float* in, float* out, int y_begin, int y_end) {
+  switch (mode_of(p)) {
+    case kGaussian: blur_rows_x_impl<kGaussian>(p, in, out, y_begin, y_end); break;
+    case kBilateral: blur_rows_x_impl<kBilateral>(p, in, out, y_begin, y_end); break;
+    case kBilateralSharp: blur_rows_x_impl<kBilateralSharp>(p, in, out, y_begin, y_end); break;
   }
 }
 
-void blur_row_y(const KernelParams& p, const float* in, float* out, int y) {
-  const auto width = static_cast<std::size_t>(p.width);
-  const std::size_t row = static_cast<std::size_t>(y) * width;
-  for (int x0 = 0; x0 < p.width; x0 += kLanes) {
-    const Centre c = load_centre(p, in + row, p.depth + row, x0);
-    Accumulator acc{c.ao, splat(1.0f)};
-    if (any(c.foreground)) {
-      for (int i = 1; i <= p.radius; ++i) {
-        for (int sign = -1; sign <= 1; sign += 2) {
-          const int offset = sign * i;
-          const int tap_y = y + offset;
-          if (tap_y < 0 || tap_y >= p.height) continue;  // off-image rows weigh 0 for all lanes
-          const std::size_t tap_row = static_cast<std::size_t>(tap_y) * width;
-          add_tap(p, acc, c.depth, c.depth_scale, p.spatial[i],
-                  load_span(in + tap_row, x0, p.width), load_span(p.depth + tap_row, x0, p.width));
-        }
-      }
-    }
-    store_group(out + row, x0, p.width, c, acc);
+void blur_tile_y(const KernelParams& p, const float* in, float* out, int x_begin, int x_end,
+                 int y_begin, int y_end) {
+  switch (mode_of(p)) {
+    case kGaussian: blur_tile_y_impl<kGaussian>(p, in, out, x_begin, x_end, y_begin, y_end); break;
+    case kBilateral: blur_tile_y_impl<kBilateral>(p, in, out, x_begin, x_end, y_begin, y_end); break;
+    case kBilateralSharp:
+      blur_tile_y_impl<kBilateralSharp>(p, in, out, x_begin, x_end, y_begin, y_end);
+      break;
   }
 }

@@ -20,6 +20,8 @@ inline f32x8 iota_f() { return {_mm256_setr_ps(0, 1, 2, 3, 4, 5, 6, 7)}; }
 inline i32x8 iota_i() { return {_mm256_setr_epi32(0, 1, 2, 3, 4, 5, 6, 7)}; }
 inline f32x8 load(const float* p) { return {_mm256_loadu_ps(p)}; }
 inline i32x8 load_i(const std::int32_t* p) { return {_mm256_loadu_si256(reinterpret_cast<const __m256i*>(p))}; }
+// Eight uint16 values zero-extended to int32 lanes.
+inline i32x8 load_u16(const std::uint16_t* p) { return {_mm256_cvtepu16_epi32(_mm_loadu_si128(reinterpret_cast<const __m128i*>(p)))}; }
 inline void store(float* p, f32x8 a) { _mm256_storeu_ps(p, a.v); }
 inline void store_i(std::int32_t* p, i32x8 a) { _mm256_storeu_si256(reinterpret_cast<__m256i*>(p), a.v); }
 inline void store_masked(float* p, m8 m, f32x8 a) { _mm256_maskstore_ps(p, _mm256_castps_si256(m.v), a.v); }

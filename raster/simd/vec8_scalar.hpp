@@ -27,6 +27,8 @@ inline f32x8 iota_f() { f32x8 r; SOFTAO_LANES r.v[i] = static_cast<float>(i); re
 inline i32x8 iota_i() { i32x8 r; SOFTAO_LANES r.v[i] = i; return r; }
 inline f32x8 load(const float* p) { f32x8 r; std::memcpy(r.v, p, sizeof r.v); return r; }
 inline i32x8 load_i(const std::int32_t* p) { i32x8 r; std::memcpy(r.v, p, sizeof r.v); return r; }
+// Eight uint16 values zero-extended to int32 lanes.
+inline i32x8 load_u16(const std::uint16_t* p) { i32x8 r; SOFTAO_LANES r.v[i] = p[i]; return r; }
 inline void store(float* p, f32x8 a) { std::memcpy(p, a.v, sizeof a.v); }
 inline void store_i(std::int32_t* p, i32x8 a) { std::memcpy(p, a.v, sizeof a.v); }
 inline void store_masked(float* p, m8 m, f32x8 a) { SOFTAO_LANES if (m.v[i]) p[i] = a.v[i]; }

@@ -12,9 +12,9 @@ namespace softao {
 
 struct ShadeSettings {
   glm::vec3 light_dir_view{-0.35f, 0.75f, 0.55f};  // towards the light, view space (normalised)
-  glm::vec3 light_color{0.75f};
-  glm::vec3 ambient{0.45f};
-  float specular = 0.15f;
+  glm::vec3 light_color{0.35f};
+  glm::vec3 ambient{0.40f};  // times k_A: the AO stays clearly visible
+  float specular = 0.08f;
   float shininess = 32.0f;
   glm::vec3 background{0.62f, 0.70f, 0.80f};
 };
