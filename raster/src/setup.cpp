@@ -206,7 +206,7 @@ class ChunkBuilder {
     const double x0 = v0.x / double(kSubpixel), y0 = v0.y / double(kSubpixel);
     const double x1 = v1.x / double(kSubpixel) - x0, y1 = v1.y / double(kSubpixel) - y0;
     const double x2 = v2.x / double(kSubpixel) - x0, y2 = v2.y / double(kSubpixel) - y0;
-    const double z0 = v0.inv_w;
+    const double z0 = double(v0.inv_w);
     const double z1 = double(v1.inv_w) - z0, z2 = double(v2.inv_w) - z0;
     const double area = x1 * y2 - x2 * y1;
     t.depth_dx = (z1 * y2 - z2 * y1) / area;
