@@ -27,7 +27,9 @@ const Frame& frame(int h) {
   return frames.emplace(h, std::move(f)).first->second;
 }
 
-float radius() { return bench::have_sponza() ? 0.5f : 0.1f; }
+float radius() {
+  return bench::have_sponza() ? 0.5f : 0.1f;
+}
 
 bool simd_ok(benchmark::State& state, bool avx2) {
   if (avx2 && !softao::cpu_has_avx2()) {
@@ -49,9 +51,11 @@ static void BM_Hbao(benchmark::State& state) {
   settings.radius = radius();
   softao::Context& ctx = bench::context(static_cast<int>(state.range(3)), avx2);
   std::vector<float> ao;
-  if (!softao::compute_hbao(ctx, f.gbuffer, f.projection, settings, ao)) state.SkipWithError("warm-up failed");
+  if (!softao::compute_hbao(ctx, f.gbuffer, f.projection, settings, ao))
+    state.SkipWithError("warm-up failed");
   for (auto _ : state) {
-    if (!softao::compute_hbao(ctx, f.gbuffer, f.projection, settings, ao)) state.SkipWithError("hbao failed");
+    if (!softao::compute_hbao(ctx, f.gbuffer, f.projection, settings, ao))
+      state.SkipWithError("hbao failed");
   }
   state.counters["samples_per_s"] = benchmark::Counter(
       static_cast<double>(f.gbuffer.pixel_count()) * settings.directions * settings.steps,
@@ -59,10 +63,16 @@ static void BM_Hbao(benchmark::State& state) {
 }
 BENCHMARK(BM_Hbao)
     ->ArgNames({"dirs", "steps", "height", "threads", "avx2"})
-    ->Args({4, 4, 1080, 2, 1})->Args({8, 6, 1080, 2, 1})->Args({16, 8, 1080, 2, 1})
-    ->Args({8, 6, 720, 2, 1})->Args({8, 6, 2160, 2, 1})
-    ->Args({8, 6, 1080, 1, 1})->Args({8, 6, 1080, 1, 0})->Args({8, 6, 1080, 2, 0})
-    ->Unit(benchmark::kMillisecond)->UseRealTime();
+    ->Args({4, 4, 1080, 2, 1})
+    ->Args({8, 6, 1080, 2, 1})
+    ->Args({16, 8, 1080, 2, 1})
+    ->Args({8, 6, 720, 2, 1})
+    ->Args({8, 6, 2160, 2, 1})
+    ->Args({8, 6, 1080, 1, 1})
+    ->Args({8, 6, 1080, 1, 0})
+    ->Args({8, 6, 1080, 2, 0})
+    ->Unit(benchmark::kMillisecond)
+    ->UseRealTime();
 
 static void BM_Ssao(benchmark::State& state) {
   const bool avx2 = state.range(1) != 0;
@@ -73,13 +83,18 @@ static void BM_Ssao(benchmark::State& state) {
   settings.radius = radius();
   softao::Context& ctx = bench::context(2, avx2);
   std::vector<float> ao;
-  if (!softao::compute_ssao(ctx, f.gbuffer, f.projection, settings, ao)) state.SkipWithError("warm-up failed");
+  if (!softao::compute_ssao(ctx, f.gbuffer, f.projection, settings, ao))
+    state.SkipWithError("warm-up failed");
   for (auto _ : state) {
-    if (!softao::compute_ssao(ctx, f.gbuffer, f.projection, settings, ao)) state.SkipWithError("ssao failed");
+    if (!softao::compute_ssao(ctx, f.gbuffer, f.projection, settings, ao))
+      state.SkipWithError("ssao failed");
   }
 }
-BENCHMARK(BM_Ssao)->ArgNames({"samples", "avx2"})->ArgsProduct({{16, 32}, {0, 1}})
-    ->Unit(benchmark::kMillisecond)->UseRealTime();
+BENCHMARK(BM_Ssao)
+    ->ArgNames({"samples", "avx2"})
+    ->ArgsProduct({{16, 32}, {0, 1}})
+    ->Unit(benchmark::kMillisecond)
+    ->UseRealTime();
 
 static void BM_Blur(benchmark::State& state) {
   const bool avx2 = state.range(1) != 0;
@@ -89,12 +104,16 @@ static void BM_Blur(benchmark::State& state) {
   settings.mode = state.range(0) != 0 ? softao::BlurMode::kBilateral : softao::BlurMode::kGaussian;
   softao::Context& ctx = bench::context(static_cast<int>(state.range(2)), avx2);
   std::vector<float> ao(f.gbuffer.pixel_count(), 0.5f), scratch;
-  if (!softao::blur_ao(ctx, f.gbuffer, settings, ao, scratch)) state.SkipWithError("warm-up failed");
+  if (!softao::blur_ao(ctx, f.gbuffer, settings, ao, scratch))
+    state.SkipWithError("warm-up failed");
   for (auto _ : state) {
     if (!softao::blur_ao(ctx, f.gbuffer, settings, ao, scratch)) state.SkipWithError("blur failed");
   }
 }
-BENCHMARK(BM_Blur)->ArgNames({"bilateral", "avx2", "threads"})
-    ->ArgsProduct({{0, 1}, {0, 1}, {1, 2}})->Unit(benchmark::kMillisecond)->UseRealTime();
+BENCHMARK(BM_Blur)
+    ->ArgNames({"bilateral", "avx2", "threads"})
+    ->ArgsProduct({{0, 1}, {0, 1}, {1, 2}})
+    ->Unit(benchmark::kMillisecond)
+    ->UseRealTime();
 
 BENCHMARK_MAIN();

@@ -39,7 +39,9 @@ inline const softao::Scene& scene(const std::string& name) {
 }
 
 // The AO benchmark scene: ../shared sponza with its CameraMain view, else the builtin default.
-inline bool have_sponza() { return std::filesystem::exists(SOFTAO_BENCH_SCENE); }
+inline bool have_sponza() {
+  return std::filesystem::exists(SOFTAO_BENCH_SCENE);
+}
 
 inline softao::Camera camera_for(const softao::Scene& s, int w, int h, bool sponza_view) {
   softao::Camera c;

@@ -37,8 +37,9 @@ static void BM_FmaPeak(benchmark::State& state) {
     benchmark::DoNotOptimize(sink.data());
   }
   // 8 chains × 8 lanes × 2 flops per iteration per thread.
-  state.counters["GFLOPs"] = benchmark::Counter(static_cast<double>(kIterations) * 8 * 8 * 2 * threads / 1e9,
-                                                benchmark::Counter::kIsIterationInvariantRate);
+  state.counters["GFLOPs"] =
+      benchmark::Counter(static_cast<double>(kIterations) * 8 * 8 * 2 * threads / 1e9,
+                         benchmark::Counter::kIsIterationInvariantRate);
 }
 BENCHMARK(BM_FmaPeak)->Arg(1)->Arg(2)->Unit(benchmark::kMillisecond)->UseRealTime();
 
@@ -56,7 +57,8 @@ static void BM_MemoryBandwidth(benchmark::State& state) {
     });
     benchmark::DoNotOptimize(dst.data());
   }
-  state.counters["GBps"] = benchmark::Counter(2.0 * n * sizeof(float) / 1e9, benchmark::Counter::kIsIterationInvariantRate);
+  state.counters["GBps"] = benchmark::Counter(2.0 * n * sizeof(float) / 1e9,
+                                              benchmark::Counter::kIsIterationInvariantRate);
 }
 BENCHMARK(BM_MemoryBandwidth)->Arg(1)->Arg(2)->Unit(benchmark::kMillisecond)->UseRealTime();
 

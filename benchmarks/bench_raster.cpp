@@ -51,13 +51,18 @@ static void BM_RasterSponza(benchmark::State& state) {
   softao::RasterStats stats;
   softao::GBufferChannels channels;
   channels.normals = true;
-  if (!rasterizer.render(s, cam, 1920, 1080, channels, g, stats)) state.SkipWithError("render failed");
+  if (!rasterizer.render(s, cam, 1920, 1080, channels, g, stats))
+    state.SkipWithError("render failed");
   for (auto _ : state) {
-    if (!rasterizer.render(s, cam, 1920, 1080, channels, g, stats)) state.SkipWithError("render failed");
+    if (!rasterizer.render(s, cam, 1920, 1080, channels, g, stats))
+      state.SkipWithError("render failed");
   }
   state.counters["triangles_rasterized"] = static_cast<double>(stats.triangles_rasterized);
 }
-BENCHMARK(BM_RasterSponza)->ArgNames({"threads", "avx2"})->ArgsProduct({{1, 2}, {0, 1}})
-    ->Unit(benchmark::kMillisecond)->UseRealTime();
+BENCHMARK(BM_RasterSponza)
+    ->ArgNames({"threads", "avx2"})
+    ->ArgsProduct({{1, 2}, {0, 1}})
+    ->Unit(benchmark::kMillisecond)
+    ->UseRealTime();
 
 BENCHMARK_MAIN();

@@ -44,8 +44,8 @@ softao::Scene quad_scene(bool with_ao) {
 
 int run(const std::string& args, std::string* err = nullptr) {
   const std::string err_path = temp_path("bake_cli.err");
-  const std::string command = std::string("'") + SOFTAO_CLI_PATH + "' " + args + " >/dev/null 2>'" +
-                              err_path + "'";
+  const std::string command =
+      std::string("'") + SOFTAO_CLI_PATH + "' " + args + " >/dev/null 2>'" + err_path + "'";
   const int status = std::system(command.c_str());
   if (err != nullptr) {
     std::ifstream file(err_path);
@@ -99,7 +99,7 @@ TEST_CASE("a mesh without vertex AO loads without it; a wrong-length AO is refus
 
 TEST_CASE("the loader reads COLOR_0's red channel as AO when there is no _AO", "[bake]") {
   // Three vertices (a triangle) and COLOR_0 as float vec3: red = 0.25, 0.5, 0.75.
-  const float data[] = {0, 0, 0, 1, 0, 0, 0, 1, 0,  // POSITION
+  const float data[] = {0,     0, 0, 1,    0, 0, 0,     1, 0,   // POSITION
                         0.25f, 9, 9, 0.5f, 9, 9, 0.75f, 9, 9};  // COLOR_0 (green/blue unused)
   const std::string bin_path = temp_path("bake_colour.bin");
   {

@@ -35,8 +35,10 @@ std::string read_text(const std::string& path) {
 std::string quote(const std::string& text) {
   std::string quoted = "'";
   for (const char c : text) {
-    if (c == '\'') quoted += "'\\''";
-    else quoted += c;
+    if (c == '\'')
+      quoted += "'\\''";
+    else
+      quoted += c;
   }
   return quoted + "'";
 }
@@ -113,11 +115,22 @@ std::string write_camera_gltf() {
 
 const char* kSmall = "--size 64x48 --threads 2";
 
-const std::vector<std::string> kContractKeys = {
-    "width",         "height",       "threads",    "simd",       "triangles_in",
-    "triangles_rasterized", "triangles_dropped", "raster_ms", "ao_ms", "blur_ms",
-    "shade_ms",      "frame_ms",     "frame_min_ms", "prepare_ms", "frames",
-    "camera"};
+const std::vector<std::string> kContractKeys = {"width",
+                                                "height",
+                                                "threads",
+                                                "simd",
+                                                "triangles_in",
+                                                "triangles_rasterized",
+                                                "triangles_dropped",
+                                                "raster_ms",
+                                                "ao_ms",
+                                                "blur_ms",
+                                                "shade_ms",
+                                                "frame_ms",
+                                                "frame_min_ms",
+                                                "prepare_ms",
+                                                "frames",
+                                                "camera"};
 
 }  // namespace
 
@@ -134,10 +147,12 @@ TEST_CASE("--version and --help", "[cli]") {
   const Run render_help = softao_cli("render --help");
   CHECK(render_help.exit_code == 0);
   for (const char* flag :
-       {"--size", "--eye", "--target", "--up", "--camera", "--fov", "--near", "--far", "--ao",
-        "--radius", "--directions", "--steps", "--angle-bias", "--attenuation", "--contrast",
-        "--samples", "--blur", "--blur-radius", "--threads", "--simd", "--repeat", "-o, --out",
-        "--ao-out", "--depth-out", "--normal-out", "--stats-json", "--list-builtins"}) {
+       {"--size",       "--eye",          "--target",      "--up",          "--camera",
+        "--fov",        "--near",         "--far",         "--ao",          "--radius",
+        "--directions", "--steps",        "--angle-bias",  "--attenuation", "--contrast",
+        "--samples",    "--blur",         "--blur-radius", "--threads",     "--simd",
+        "--repeat",     "-o, --out",      "--ao-out",      "--depth-out",   "--normal-out",
+        "--stats-json", "--list-builtins"}) {
     INFO(flag);
     CHECK(render_help.out.find(flag) != std::string::npos);
   }
@@ -182,8 +197,9 @@ TEST_CASE("every contract flag is accepted and every output written", "[cli]") {
       "render builtin:default --size 64x48 --eye 3,2,4 --target 0,0,0 --up 0,1,0 --fov 50 "
       "--near 0.1 --far 50 --ao hbao --radius 0.1 --directions 4 --steps 3 --angle-bias 0.3 "
       "--attenuation 0.9 --contrast 1.1 --samples 8 --blur gaussian --blur-radius 2 --threads 2 "
-      "--simd scalar --repeat 2 -o " + shaded + " --ao-out " + ao + " --depth-out " + depth +
-      " --normal-out " + normals + " --stats-json " + stats);
+      "--simd scalar --repeat 2 -o " +
+      shaded + " --ao-out " + ao + " --depth-out " + depth + " --normal-out " + normals +
+      " --stats-json " + stats);
   INFO(run.err);
   REQUIRE(run.exit_code == 0);
   CHECK(run.err.empty());
@@ -206,9 +222,8 @@ TEST_CASE("a glTF file with --camera by name and by index", "[cli]") {
   const std::string scene = write_camera_gltf();
   for (const char* camera : {"front", "1", "0"}) {
     const std::string stats = fresh("cli_camera.json");
-    const Run run =
-        softao_cli("render " + scene + " " + kSmall + " --camera " + camera + " --stats-json " +
-                   stats);
+    const Run run = softao_cli("render " + scene + " " + kSmall + " --camera " + camera +
+                               " --stats-json " + stats);
     INFO(camera << ": " << run.err);
     if (std::string(camera) == "1") {
       // Only one camera: index 1 does not exist.
@@ -302,9 +317,9 @@ TEST_CASE("PFM and PPM outputs have the right header and size", "[cli]") {
   const std::string ao = fresh("cli_size_ao.pfm");
   const std::string depth = fresh("cli_size_depth.pfm");
   const std::string normals = fresh("cli_size_normals.pfm");
-  const Run run = softao_cli(std::string("render ") + kSmall + " --ao none -o " + shaded +
-                             " --ao-out " + ao + " --depth-out " + depth + " --normal-out " +
-                             normals);
+  const Run run =
+      softao_cli(std::string("render ") + kSmall + " --ao none -o " + shaded + " --ao-out " + ao +
+                 " --depth-out " + depth + " --normal-out " + normals);
   INFO(run.err);
   REQUIRE(run.exit_code == 0);
   const std::size_t pixels = 64 * 48;

@@ -48,7 +48,8 @@ void write_file(const std::string& path, const std::string& text) {
 
 void write_file(const std::string& path, const std::vector<unsigned char>& bytes) {
   std::ofstream file(path, std::ios::binary);
-  file.write(reinterpret_cast<const char*>(bytes.data()), static_cast<std::streamsize>(bytes.size()));
+  file.write(reinterpret_cast<const char*>(bytes.data()),
+             static_cast<std::streamsize>(bytes.size()));
 }
 
 // Builds a glTF document with one binary buffer, written as JSON + data URI, JSON + .bin or GLB.
@@ -75,12 +76,17 @@ class Doc {
   }
 
   int positions(const std::vector<glm::vec3>& points) {
-    return accessor({{"bufferView", view(points)}, {"componentType", kFloat}, {"count", points.size()}, {"type", "VEC3"}});
+    return accessor({{"bufferView", view(points)},
+                     {"componentType", kFloat},
+                     {"count", points.size()},
+                     {"type", "VEC3"}});
   }
 
   template <typename T>
   int indices(const std::vector<T>& values, int component_type) {
-    return accessor({{"bufferView", view(values)}, {"componentType", component_type}, {"count", values.size()},
+    return accessor({{"bufferView", view(values)},
+                     {"componentType", component_type},
+                     {"count", values.size()},
                      {"type", "SCALAR"}});
   }
 
@@ -119,7 +125,8 @@ class Doc {
     const auto u32 = [&out](std::uint32_t v) {
       for (int i = 0; i < 4; ++i) out.push_back(static_cast<unsigned char>(v >> (8 * i)));
     };
-    const std::size_t total = 12 + 8 + text.size() + (padded_bin.empty() ? 0 : 8 + padded_bin.size());
+    const std::size_t total =
+        12 + 8 + text.size() + (padded_bin.empty() ? 0 : 8 + padded_bin.size());
     out.insert(out.end(), {'g', 'l', 'T', 'F'});
     u32(2);
     u32(static_cast<std::uint32_t>(total));
@@ -191,14 +198,17 @@ std::string load_error(const std::string& path) {
   return status.message();
 }
 
-bool contains(const std::string& text, const std::string& part) { return text.find(part) != std::string::npos; }
+bool contains(const std::string& text, const std::string& part) {
+  return text.find(part) != std::string::npos;
+}
 
 glm::dvec3 face_normal(const Scene& scene, std::size_t instance, std::size_t triangle) {
   const softao::Mesh& mesh = scene.meshes[scene.instances[instance].mesh];
   const glm::dmat4& world = scene.instances[instance].world;
   glm::dvec3 p[3];
   for (int k = 0; k < 3; ++k) {
-    p[k] = glm::dvec3(world * glm::dvec4(glm::dvec3(mesh.positions[mesh.indices[triangle * 3 + k]]), 1.0));
+    p[k] = glm::dvec3(world *
+                      glm::dvec4(glm::dvec3(mesh.positions[mesh.indices[triangle * 3 + k]]), 1.0));
   }
   return glm::cross(p[1] - p[0], p[2] - p[0]);
 }
@@ -210,7 +220,8 @@ TEST_CASE("nested matrix and TRS transforms compose in double precision", "[gltf
   const int pos = doc.positions(kTriangle);
   const int mesh = doc.mesh(json::array({{{"attributes", {{"POSITION", pos}}}}}));
   const double s = std::sqrt(0.5);
-  // Parent: matrix (column-major) = translate(10,0,0) * scale(2). Child: translate(0,1,0) * rotZ(90°).
+  // Parent: matrix (column-major) = translate(10,0,0) * scale(2). Child: translate(0,1,0) *
+  // rotZ(90°).
   doc.node({{"matrix", {2, 0, 0, 0, 0, 2, 0, 0, 0, 0, 2, 0, 10, 0, 0, 1}}, {"children", {1}}});
   doc.node({{"translation", {0, 1, 0}}, {"rotation", {0, 0, s, s}}, {"mesh", mesh}});
   doc.scene({0});
@@ -271,7 +282,8 @@ TEST_CASE("strips and fans become lists with glTF winding", "[gltf]") {
   }
 }
 
-TEST_CASE("triangle lists drop an incomplete last triangle; points and lines are ignored", "[gltf]") {
+TEST_CASE("triangle lists drop an incomplete last triangle; points and lines are ignored",
+          "[gltf]") {
   Doc doc;
   const int pos = doc.positions({{0, 0, 0}, {1, 0, 0}, {0, 1, 0}, {1, 1, 0}});
   const int idx = doc.indices(std::vector<std::uint32_t>{0, 1, 2, 1, 3, 2, 0}, kU32);
@@ -328,9 +340,13 @@ TEST_CASE("interleaved vertex buffers honour byteStride and byteOffset", "[gltf]
   }
   Doc doc;
   const int view = doc.view(interleaved, 32);
-  const int pos = doc.accessor({{"bufferView", view}, {"componentType", kFloat}, {"count", 3}, {"type", "VEC3"}});
-  const int nrm = doc.accessor(
-      {{"bufferView", view}, {"byteOffset", 12}, {"componentType", kFloat}, {"count", 3}, {"type", "VEC3"}});
+  const int pos = doc.accessor(
+      {{"bufferView", view}, {"componentType", kFloat}, {"count", 3}, {"type", "VEC3"}});
+  const int nrm = doc.accessor({{"bufferView", view},
+                                {"byteOffset", 12},
+                                {"componentType", kFloat},
+                                {"count", 3},
+                                {"type", "VEC3"}});
   doc.mesh(json::array({{{"attributes", {{"POSITION", pos}, {"NORMAL", nrm}}}}}));
   doc.node({{"mesh", 0}});
   doc.scene({0});
@@ -349,32 +365,36 @@ TEST_CASE("sparse accessors are applied, with and without a base bufferView", "[
   const int pos = doc.positions({{0, 0, 0}, {1, 0, 0}, {0, 1, 0}, {1, 1, 0}});
   const int sparse_indices = doc.view(std::vector<std::uint16_t>{1, 3});
   const int sparse_values = doc.view(std::vector<glm::vec3>{{5, 0, 0}, {5, 5, 0}});
-  doc.j["accessors"][pos]["sparse"] = {{"count", 2},
-                                       {"indices", {{"bufferView", sparse_indices}, {"componentType", kU16}}},
-                                       {"values", {{"bufferView", sparse_values}}}};
+  doc.j["accessors"][pos]["sparse"] = {
+      {"count", 2},
+      {"indices", {{"bufferView", sparse_indices}, {"componentType", kU16}}},
+      {"values", {{"bufferView", sparse_values}}}};
   // A zero-filled accessor whose second vertex is set by sparse data only.
   const int zero_indices = doc.view(std::vector<std::uint8_t>{2, 0, 0, 0});
   const int zero_values = doc.view(std::vector<glm::vec3>{{0, 7, 0}});
-  const int zeros = doc.accessor({{"componentType", kFloat},
-                                  {"count", 3},
-                                  {"type", "VEC3"},
-                                  {"sparse",
-                                   {{"count", 1},
-                                    {"indices", {{"bufferView", zero_indices}, {"componentType", kU8}}},
-                                    {"values", {{"bufferView", zero_values}}}}}});
+  const int zeros =
+      doc.accessor({{"componentType", kFloat},
+                    {"count", 3},
+                    {"type", "VEC3"},
+                    {"sparse",
+                     {{"count", 1},
+                      {"indices", {{"bufferView", zero_indices}, {"componentType", kU8}}},
+                      {"values", {{"bufferView", zero_values}}}}}});
   doc.mesh(json::array({{{"attributes", {{"POSITION", pos}}}, {"mode", kStrip}},
                         {{"attributes", {{"POSITION", zeros}}}}}));
   doc.node({{"mesh", 0}});
   doc.scene({0});
   const Scene scene = load_ok(doc.write_glb("sparse"));
   REQUIRE(scene.meshes.size() == 2);
-  CHECK(scene.meshes[0].positions == std::vector<glm::vec3>{{0, 0, 0}, {5, 0, 0}, {0, 1, 0}, {5, 5, 0}});
+  CHECK(scene.meshes[0].positions ==
+        std::vector<glm::vec3>{{0, 0, 0}, {5, 0, 0}, {0, 1, 0}, {5, 5, 0}});
   CHECK(scene.meshes[1].positions == std::vector<glm::vec3>{{0, 0, 0}, {0, 0, 0}, {0, 7, 0}});
 
   // A sparse index past the accessor's count is refused.
   Doc bad = doc;
   bad.j["accessors"][zeros]["sparse"]["count"] = 1;
-  bad.bin[static_cast<std::size_t>(bad.j["bufferViews"][zero_indices]["byteOffset"].get<int>())] = 9;
+  bad.bin[static_cast<std::size_t>(bad.j["bufferViews"][zero_indices]["byteOffset"].get<int>())] =
+      9;
   CHECK(contains(load_error(bad.write_glb("sparse_bad_index")), "sparse index 9"));
 }
 
@@ -416,7 +436,8 @@ TEST_CASE("the named default scene is the one drawn", "[gltf]") {
 TEST_CASE("one Mesh per glTF primitive, shared by every node that uses it", "[gltf]") {
   Doc doc;
   const int pos = doc.positions(kTriangle);
-  doc.mesh(json::array({{{"attributes", {{"POSITION", pos}}}}, {{"attributes", {{"POSITION", pos}}}}}));
+  doc.mesh(
+      json::array({{{"attributes", {{"POSITION", pos}}}}, {{"attributes", {{"POSITION", pos}}}}}));
   doc.node({{"mesh", 0}});
   doc.node({{"mesh", 0}, {"translation", {3, 0, 0}}});
   doc.scene({0, 1});
@@ -429,9 +450,12 @@ TEST_CASE("one Mesh per glTF primitive, shared by every node that uses it", "[gl
 TEST_CASE("materials: baseColorFactor, doubleSided, glTF's default material", "[gltf]") {
   Doc doc;
   const int pos = doc.positions(kTriangle);
-  doc.j["materials"] = json::array(
-      {{{"name", "red"}, {"doubleSided", true}, {"pbrMetallicRoughness", {{"baseColorFactor", {1, 0, 0, 0.5}}}}}});
-  doc.mesh(json::array({{{"attributes", {{"POSITION", pos}}}, {"material", 0}}, {{"attributes", {{"POSITION", pos}}}}}));
+  doc.j["materials"] =
+      json::array({{{"name", "red"},
+                    {"doubleSided", true},
+                    {"pbrMetallicRoughness", {{"baseColorFactor", {1, 0, 0, 0.5}}}}}});
+  doc.mesh(json::array({{{"attributes", {{"POSITION", pos}}}, {"material", 0}},
+                        {{"attributes", {{"POSITION", pos}}}}}));
   doc.node({{"mesh", 0}});
   doc.scene({0});
   const Scene scene = load_ok(doc.write_gltf("materials"));
@@ -457,9 +481,10 @@ TEST_CASE("materials: baseColorFactor, doubleSided, glTF's default material", "[
 
 TEST_CASE("perspective camera nodes become scene cameras", "[gltf]") {
   Doc doc = single_triangle();
-  doc.j["cameras"] = json::array({{{"type", "perspective"}, {"name", "cam"}, {"perspective", {{"yfov", 0.7}, {"znear", 0.1}}}},
-                                  {{"type", "orthographic"},
-                                   {"orthographic", {{"xmag", 1}, {"ymag", 1}, {"znear", 0.1}, {"zfar", 10}}}}});
+  doc.j["cameras"] = json::array(
+      {{{"type", "perspective"}, {"name", "cam"}, {"perspective", {{"yfov", 0.7}, {"znear", 0.1}}}},
+       {{"type", "orthographic"},
+        {"orthographic", {{"xmag", 1}, {"ymag", 1}, {"znear", 0.1}, {"zfar", 10}}}}});
   doc.node({{"name", "viewpoint"}, {"camera", 0}, {"translation", {1, 2, 3}}});
   doc.node({{"camera", 1}});
   doc.node({{"camera", 0}, {"children", json::array()}});
@@ -478,8 +503,12 @@ TEST_CASE("perspective camera nodes become scene cameras", "[gltf]") {
 TEST_CASE("KHR_mesh_quantization integer positions", "[gltf]") {
   Doc doc;
   const int view = doc.view(std::vector<std::int16_t>{0, 0, 0, 0, 0, 32767, 0, 0, -32767, 0, 0, 0});
-  const int pos = doc.accessor({{"bufferView", view}, {"componentType", 5122}, {"normalized", true}, {"count", 3},
-                                {"type", "VEC3"}, {"byteOffset", 0}});
+  const int pos = doc.accessor({{"bufferView", view},
+                                {"componentType", 5122},
+                                {"normalized", true},
+                                {"count", 3},
+                                {"type", "VEC3"},
+                                {"byteOffset", 0}});
   doc.j["bufferViews"][view]["byteStride"] = 8;
   doc.mesh(json::array({{{"attributes", {{"POSITION", pos}}}}}));
   doc.node({{"mesh", 0}});
@@ -497,9 +526,15 @@ TEST_CASE("baked vertex AO comes from _AO, else COLOR_0's red channel", "[gltf]"
   Doc doc;
   const int pos = doc.positions(kTriangle);
   const int ao = doc.accessor({{"bufferView", doc.view(std::vector<float>{0.25f, 0.5f, 2.0f})},
-                               {"componentType", kFloat}, {"count", 3}, {"type", "SCALAR"}});
-  const int colour = doc.accessor({{"bufferView", doc.view(std::vector<std::uint8_t>{255, 0, 0, 255, 0, 9, 9, 9, 51, 1, 1, 1})},
-                                   {"componentType", kU8}, {"normalized", true}, {"count", 3}, {"type", "VEC4"}});
+                               {"componentType", kFloat},
+                               {"count", 3},
+                               {"type", "SCALAR"}});
+  const int colour = doc.accessor(
+      {{"bufferView", doc.view(std::vector<std::uint8_t>{255, 0, 0, 255, 0, 9, 9, 9, 51, 1, 1, 1})},
+       {"componentType", kU8},
+       {"normalized", true},
+       {"count", 3},
+       {"type", "VEC4"}});
   doc.mesh(json::array({{{"attributes", {{"POSITION", pos}, {"_AO", ao}, {"COLOR_0", colour}}}},
                         {{"attributes", {{"POSITION", pos}, {"COLOR_0", colour}}}},
                         {{"attributes", {{"POSITION", pos}}}}}));
@@ -529,8 +564,8 @@ TEST_CASE("GLB files and in-memory data load like their JSON twins", "[gltf]") {
   REQUIRE(softao::load_gltf_from_memory(glb.data(), glb.size(), "", false, scene).ok());
   CHECK(scene.triangle_count() == 1);
   const std::string text = doc.gltf_text();
-  REQUIRE(softao::load_gltf_from_memory(reinterpret_cast<const unsigned char*>(text.data()), text.size(), "", false,
-                                        scene)
+  REQUIRE(softao::load_gltf_from_memory(reinterpret_cast<const unsigned char*>(text.data()),
+                                        text.size(), "", false, scene)
               .ok());
   CHECK(scene.triangle_count() == 1);
   CHECK_FALSE(softao::load_gltf_from_memory(nullptr, 0, "", true, scene).ok());
@@ -544,7 +579,8 @@ TEST_CASE("hostile GLB containers are refused before parsing", "[gltf]") {
     return load_error(path);
   };
   const auto patch_u32 = [](std::vector<unsigned char>& bytes, std::size_t at, std::uint32_t v) {
-    for (int i = 0; i < 4; ++i) bytes[at + static_cast<std::size_t>(i)] = static_cast<unsigned char>(v >> (8 * i));
+    for (int i = 0; i < 4; ++i)
+      bytes[at + static_cast<std::size_t>(i)] = static_cast<unsigned char>(v >> (8 * i));
   };
   std::vector<unsigned char> bytes = glb;
   patch_u32(bytes, 8, 0xFFFFFFF0u);  // declared length beyond the file
@@ -553,7 +589,8 @@ TEST_CASE("hostile GLB containers are refused before parsing", "[gltf]") {
   patch_u32(bytes, 12, 0x7FFFFFF0u);  // JSON chunk longer than the file
   CHECK(contains(refuse(bytes, "glb_json_chunk"), "JSON chunk"));
   bytes = glb;
-  const std::uint32_t json_length = glb[12] | (glb[13] << 8) | (glb[14] << 16) | (static_cast<std::uint32_t>(glb[15]) << 24);
+  const std::uint32_t json_length =
+      glb[12] | (glb[13] << 8) | (glb[14] << 16) | (static_cast<std::uint32_t>(glb[15]) << 24);
   patch_u32(bytes, 20 + json_length, 0x7FFFFFF0u);  // BIN chunk longer than the file
   CHECK(contains(refuse(bytes, "glb_bin_chunk"), "BIN chunk"));
   bytes.assign(glb.begin(), glb.begin() + 10);
@@ -572,8 +609,10 @@ TEST_CASE("hostile GLB containers are refused before parsing", "[gltf]") {
       bytes[(seed >> 8) % bytes.size()] = static_cast<unsigned char>(seed >> 24);
     }
     Status status = softao::load_gltf_from_memory(bytes.data(), bytes.size(), "", true, scene);
-    if (!status.ok()) CHECK(status.message().find('\n') == std::string::npos);
-    else CHECK(scene.validate().ok());
+    if (!status.ok())
+      CHECK(status.message().find('\n') == std::string::npos);
+    else
+      CHECK(scene.validate().ok());
   }
 }
 
@@ -601,8 +640,9 @@ TEST_CASE("refusals name the file and the culprit in one line", "[gltf]") {
     CHECK(contains(message, "EXT_meshopt_compression"));
   }
   SECTION("non-finite positions") {
-    for (const float bad : {std::numeric_limits<float>::quiet_NaN(), std::numeric_limits<float>::infinity(),
-                            -std::numeric_limits<float>::infinity()}) {
+    for (const float bad :
+         {std::numeric_limits<float>::quiet_NaN(), std::numeric_limits<float>::infinity(),
+          -std::numeric_limits<float>::infinity()}) {
       Doc doc;
       doc.positions({{0, 0, 0}});  // accessor 0, unused
       const int pos = doc.positions({{0, 0, 0}, {1, bad, 0}, {0, 1, 0}});
@@ -610,11 +650,13 @@ TEST_CASE("refusals name the file and the culprit in one line", "[gltf]") {
       doc.mesh(json::array({{{"attributes", {{"POSITION", pos}}}}}));
       doc.node({{"mesh", 1}});
       doc.scene({0});
-      CHECK(contains(load_error(doc.write_glb("nonfinite")), "non-finite position in accessor 1 of mesh 1"));
+      CHECK(contains(load_error(doc.write_glb("nonfinite")),
+                     "non-finite position in accessor 1 of mesh 1"));
     }
   }
   SECTION("accessor beyond its bufferView, even with a huge count") {
-    for (const std::uint64_t count : {std::uint64_t{4}, std::uint64_t{1} << 40, std::uint64_t{0xFFFFFFFFFFFFull}}) {
+    for (const std::uint64_t count :
+         {std::uint64_t{4}, std::uint64_t{1} << 40, std::uint64_t{0xFFFFFFFFFFFFull}}) {
       Doc doc = single_triangle();
       doc.j["accessors"][0]["count"] = count;
       CHECK(contains(load_error(doc.write_gltf("accessor_range")), "out of range of bufferView"));
@@ -668,7 +710,8 @@ TEST_CASE("refusals name the file and the culprit in one line", "[gltf]") {
   }
   SECTION("absurdly deep hierarchies") {
     Doc doc = single_triangle({{"children", {1}}});
-    for (int n = 1; n < 3000; ++n) doc.node(n + 1 < 3000 ? json{{"children", {n + 1}}} : json::object());
+    for (int n = 1; n < 3000; ++n)
+      doc.node(n + 1 < 3000 ? json{{"children", {n + 1}}} : json::object());
     CHECK(contains(load_error(doc.write_gltf("deep")), "deeper than"));
   }
   SECTION("non-finite node transforms") {
@@ -688,7 +731,8 @@ TEST_CASE("refusals name the file and the culprit in one line", "[gltf]") {
     load_error(path);
   }
   SECTION("external files outside the scene folder, or missing") {
-    for (const char* uri : {"../outside.bin", "sub/../../outside.bin", "/etc/passwd", "%2e%2e/outside.bin"}) {
+    for (const char* uri :
+         {"../outside.bin", "sub/../../outside.bin", "/etc/passwd", "%2e%2e/outside.bin"}) {
       Doc doc = single_triangle();
       json j = doc.with_buffer(uri);
       const std::string path = softao::test::temp_path("escape.gltf");
@@ -741,23 +785,35 @@ TEST_CASE("Debian assimp glTF2 test models", "[gltf][assimp]") {
       {"glTF-Asset-Generator/Mesh_PrimitiveMode/Mesh_PrimitiveMode_01.gltf", 0, ""},  // lines
       {"glTF-Asset-Generator/Mesh_PrimitiveMode/Mesh_PrimitiveMode_02.gltf", 0, ""},  // line loop
       {"glTF-Asset-Generator/Mesh_PrimitiveMode/Mesh_PrimitiveMode_03.gltf", 0, ""},  // line strip
-      {"glTF-Asset-Generator/Mesh_PrimitiveMode/Mesh_PrimitiveMode_04.gltf", 2, ""},  // triangle strip
-      {"glTF-Asset-Generator/Mesh_PrimitiveMode/Mesh_PrimitiveMode_05.gltf", 2, ""},  // triangle fan
+      {"glTF-Asset-Generator/Mesh_PrimitiveMode/Mesh_PrimitiveMode_04.gltf", 2,
+       ""},  // triangle strip
+      {"glTF-Asset-Generator/Mesh_PrimitiveMode/Mesh_PrimitiveMode_05.gltf", 2,
+       ""},  // triangle fan
       {"glTF-Asset-Generator/Mesh_PrimitiveMode/Mesh_PrimitiveMode_06.gltf", 2, ""},  // triangles
-      {"glTF-Asset-Generator/Mesh_PrimitiveMode/Mesh_PrimitiveMode_07.gltf", 0, ""},  // points, u32 indices
-      {"glTF-Asset-Generator/Mesh_PrimitiveMode/Mesh_PrimitiveMode_08.gltf", 0, ""},  // lines, u32 indices
-      {"glTF-Asset-Generator/Mesh_PrimitiveMode/Mesh_PrimitiveMode_09.gltf", 0, ""},  // line loop, u32 indices
-      {"glTF-Asset-Generator/Mesh_PrimitiveMode/Mesh_PrimitiveMode_10.gltf", 0, ""},  // line strip, u32 indices
-      {"glTF-Asset-Generator/Mesh_PrimitiveMode/Mesh_PrimitiveMode_11.gltf", 2, ""},  // strip, u32 indices
-      {"glTF-Asset-Generator/Mesh_PrimitiveMode/Mesh_PrimitiveMode_12.gltf", 2, ""},  // fan, u32 indices
-      {"glTF-Asset-Generator/Mesh_PrimitiveMode/Mesh_PrimitiveMode_13.gltf", 2, ""},  // triangles, u32
-      {"glTF-Asset-Generator/Mesh_PrimitiveMode/Mesh_PrimitiveMode_14.gltf", 2, ""},  // triangles, u8
-      {"glTF-Asset-Generator/Mesh_PrimitiveMode/Mesh_PrimitiveMode_15.gltf", 2, ""},  // triangles, u16
+      {"glTF-Asset-Generator/Mesh_PrimitiveMode/Mesh_PrimitiveMode_07.gltf", 0,
+       ""},  // points, u32 indices
+      {"glTF-Asset-Generator/Mesh_PrimitiveMode/Mesh_PrimitiveMode_08.gltf", 0,
+       ""},  // lines, u32 indices
+      {"glTF-Asset-Generator/Mesh_PrimitiveMode/Mesh_PrimitiveMode_09.gltf", 0,
+       ""},  // line loop, u32 indices
+      {"glTF-Asset-Generator/Mesh_PrimitiveMode/Mesh_PrimitiveMode_10.gltf", 0,
+       ""},  // line strip, u32 indices
+      {"glTF-Asset-Generator/Mesh_PrimitiveMode/Mesh_PrimitiveMode_11.gltf", 2,
+       ""},  // strip, u32 indices
+      {"glTF-Asset-Generator/Mesh_PrimitiveMode/Mesh_PrimitiveMode_12.gltf", 2,
+       ""},  // fan, u32 indices
+      {"glTF-Asset-Generator/Mesh_PrimitiveMode/Mesh_PrimitiveMode_13.gltf", 2,
+       ""},  // triangles, u32
+      {"glTF-Asset-Generator/Mesh_PrimitiveMode/Mesh_PrimitiveMode_14.gltf", 2,
+       ""},  // triangles, u8
+      {"glTF-Asset-Generator/Mesh_PrimitiveMode/Mesh_PrimitiveMode_15.gltf", 2,
+       ""},  // triangles, u16
       {"glTF-Sample-Models/AnimatedMorphCube-glTF/AnimatedMorphCube.gltf", 12, ""},
       {"issue_3269/texcoord_crash.gltf", 10, ""},
       {"simple_skin/simple_skin.gltf", 8, ""},
       {"textureTransform/TextureTransformTest.gltf", 24, ""},
-      {"BoxTextured-glTF-techniqueWebGL/BoxTextured.gltf", -1, "KHR_technique_webgl"},  // required, unsupported
+      {"BoxTextured-glTF-techniqueWebGL/BoxTextured.gltf", -1,
+       "KHR_technique_webgl"},  // required, unsupported
       {"draco/2CylinderEngine.gltf", -1, "KHR_draco_mesh_compression"},
       {"BoxWithInfinites-glTF-Binary/BoxWithInfinites.glb", -1, "non-finite position"},
       {"IncorrectVertexArrays/Cube.gltf", -1, "bufferView 2"},  // views past the 514-byte buffer
@@ -765,13 +821,13 @@ TEST_CASE("Debian assimp glTF2 test models", "[gltf][assimp]") {
       {"IndexOutOfRange/AllIndicesOutOfRange.gltf", -1, "index value"},
       {"MissingBin/BoxTextured.gltf", -1, "BoxTextured0.bin"},
       {"RecursiveNodes/RecursiveNodes.gltf", -1, "cyclic"},
-      {"SchemaFailures/sceneWrongType.gltf", -1, "'scene'"},  // "scene": "hello"
-      {"wrongTypes/badArray.gltf", -1, "primitives"},           // primitives is an object
+      {"SchemaFailures/sceneWrongType.gltf", -1, "'scene'"},          // "scene": "hello"
+      {"wrongTypes/badArray.gltf", -1, "primitives"},                 // primitives is an object
       {"wrongTypes/badExtension.gltf", -1, "KHR_texture_transform"},  // extension is a string
-      {"wrongTypes/badNumber.gltf", -1, "scale"},               // normalTexture.scale is a string
+      {"wrongTypes/badNumber.gltf", -1, "scale"},                 // normalTexture.scale is a string
       {"wrongTypes/badObject.gltf", -1, "pbrMetallicRoughness"},  // an array
-      {"wrongTypes/badString.gltf", -1, "name"},                // "name": 42
-      {"wrongTypes/badUint.gltf", -1, "index"},                 // texture index -1
+      {"wrongTypes/badString.gltf", -1, "name"},                  // "name": 42
+      {"wrongTypes/badUint.gltf", -1, "index"},                   // texture index -1
   };
   for (const Expected& expected : kTable) {
     const std::string path = std::string(SOFTAO_ASSIMP_GLTF_DIR) + "/" + expected.file;
@@ -787,16 +843,19 @@ TEST_CASE("Debian assimp glTF2 test models", "[gltf][assimp]") {
   }
   // The primitive-mode models all draw a square facing the viewer on +Z: winding must agree.
   for (const char* number : {"04", "05", "06", "11", "12", "13", "14", "15"}) {
-    const std::string path = std::string(SOFTAO_ASSIMP_GLTF_DIR) + "/glTF-Asset-Generator/Mesh_PrimitiveMode/Mesh_PrimitiveMode_" +
+    const std::string path = std::string(SOFTAO_ASSIMP_GLTF_DIR) +
+                             "/glTF-Asset-Generator/Mesh_PrimitiveMode/Mesh_PrimitiveMode_" +
                              number + ".gltf";
     INFO(path);
     const Scene scene = load_ok(path);
     for (std::size_t instance = 0; instance < scene.instances.size(); ++instance) {
       const softao::Mesh& mesh = scene.meshes[scene.instances[instance].mesh];
-      for (std::size_t t = 0; t < mesh.triangle_count(); ++t) CHECK(face_normal(scene, instance, t).z > 0.0);
+      for (std::size_t t = 0; t < mesh.triangle_count(); ++t)
+        CHECK(face_normal(scene, instance, t).z > 0.0);
     }
   }
-  // Cameras.gltf: one perspective camera (yfov 0.7) at (0.5, 0.5, 3); the orthographic one is skipped.
+  // Cameras.gltf: one perspective camera (yfov 0.7) at (0.5, 0.5, 3); the orthographic one is
+  // skipped.
   const Scene cameras = load_ok(std::string(SOFTAO_ASSIMP_GLTF_DIR) + "/cameras/Cameras.gltf");
   REQUIRE(cameras.cameras.size() == 1);
   CHECK(cameras.cameras[0].yfov == Approx(0.7));

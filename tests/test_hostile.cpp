@@ -59,8 +59,12 @@ std::string base64(const Bytes& bytes) {
   return out;
 }
 
-Bytes to_bytes(const std::string& text) { return Bytes(text.begin(), text.end()); }
-std::string to_bytes_text(const Bytes& bytes) { return std::string(bytes.begin(), bytes.end()); }
+Bytes to_bytes(const std::string& text) {
+  return Bytes(text.begin(), text.end());
+}
+std::string to_bytes_text(const Bytes& bytes) {
+  return std::string(bytes.begin(), bytes.end());
+}
 
 template <typename T>
 Bytes raw_bytes(const std::vector<T>& values) {
@@ -70,10 +74,13 @@ Bytes raw_bytes(const std::vector<T>& values) {
 
 void write_file(const std::string& path, const Bytes& bytes) {
   std::ofstream file(path, std::ios::binary);
-  file.write(reinterpret_cast<const char*>(bytes.data()), static_cast<std::streamsize>(bytes.size()));
+  file.write(reinterpret_cast<const char*>(bytes.data()),
+             static_cast<std::streamsize>(bytes.size()));
 }
 
-std::string data_uri(const Bytes& bytes) { return "data:application/octet-stream;base64," + base64(bytes); }
+std::string data_uri(const Bytes& bytes) {
+  return "data:application/octet-stream;base64," + base64(bytes);
+}
 
 const std::vector<float> kTriangle = {0, 0, 0, 1, 0, 0, 0, 1, 0};
 
@@ -87,8 +94,11 @@ json triangle_doc(bool glb_buffer = false) {
           {"scene", 0},
           {"scenes", json::array({{{"nodes", {0}}}})},
           {"nodes", json::array({{{"mesh", 0}}})},
-          {"meshes", json::array({{{"primitives", json::array({{{"attributes", {{"POSITION", 0}}}}})}}})},
-          {"accessors", json::array({{{"bufferView", 0}, {"componentType", kFloat}, {"count", 3}, {"type", "VEC3"}}})},
+          {"meshes",
+           json::array({{{"primitives", json::array({{{"attributes", {{"POSITION", 0}}}}})}}})},
+          {"accessors",
+           json::array(
+               {{{"bufferView", 0}, {"componentType", kFloat}, {"count", 3}, {"type", "VEC3"}}})},
           {"bufferViews", json::array({{{"buffer", 0}, {"byteLength", bin.size()}}})},
           {"buffers", json::array({buffer})}};
 }
@@ -121,7 +131,9 @@ Bytes glb_bytes(std::string text, Bytes bin, const GlbLies& lies = {}) {
   return out;
 }
 
-Bytes triangle_glb(const GlbLies& lies = {}) { return glb_bytes(triangle_doc(true).dump(), raw_bytes(kTriangle), lies); }
+Bytes triangle_glb(const GlbLies& lies = {}) {
+  return glb_bytes(triangle_doc(true).dump(), raw_bytes(kTriangle), lies);
+}
 
 // A chain of `depth` nodes, each the only child of the one before, the last holding the mesh.
 json deep_chain(std::size_t depth) {
@@ -129,8 +141,10 @@ json deep_chain(std::size_t depth) {
   json nodes = json::array();
   for (std::size_t i = 0; i < depth; ++i) {
     json node = json::object();
-    if (i + 1 < depth) node["children"] = {i + 1};
-    else node["mesh"] = 0;
+    if (i + 1 < depth)
+      node["children"] = {i + 1};
+    else
+      node["mesh"] = 0;
     nodes.push_back(node);
   }
   doc["nodes"] = nodes;
@@ -149,15 +163,16 @@ std::string fresh_folder(const std::string& name) {
 // The hostile files
 
 struct HostileFile {
-  std::string name;       // file name, with the extension that decides how it is read
+  std::string name;  // file name, with the extension that decides how it is read
   Bytes bytes;
-  std::string mention;    // a substring the message must contain (empty: any)
+  std::string mention;      // a substring the message must contain (empty: any)
   bool from_memory = true;  // also refused by load_gltf_from_memory (false: depends on the name)
 };
 
 std::vector<HostileFile> hostile_files() {
   std::vector<HostileFile> files;
-  const auto add = [&files](std::string name, Bytes bytes, std::string mention = {}, bool memory = true) {
+  const auto add = [&files](std::string name, Bytes bytes, std::string mention = {},
+                            bool memory = true) {
     files.push_back({std::move(name), std::move(bytes), std::move(mention), memory});
   };
   const auto edited = [](auto edit) {
@@ -173,20 +188,26 @@ std::vector<HostileFile> hostile_files() {
   add("json_array.gltf", to_bytes("[1, 2, 3]"));
   add("json_in.glb", to_bytes(triangle_doc().dump()), "GLB", /*memory=*/false);
   add("glb_in.gltf", triangle_glb(), "", /*memory=*/false);
-  add("deep_json.gltf", to_bytes("{\"asset\":{\"version\":\"2.0\"},\"extras\":" + std::string(100000, '[') +
-                                 std::string(100000, ']') + "}"),
+  add("deep_json.gltf",
+      to_bytes("{\"asset\":{\"version\":\"2.0\"},\"extras\":" + std::string(100000, '[') +
+               std::string(100000, ']') + "}"),
       "nested");
   add("wrong_type.gltf", edited([](json& d) { d["nodes"] = 5; }), "nodes");
 
   // Huge declared counts and sizes backed by a few bytes.
-  add("count_2e31.gltf", edited([](json& d) { d["accessors"][0]["count"] = 2147483648u; }), "accessor 0");
+  add("count_2e31.gltf", edited([](json& d) { d["accessors"][0]["count"] = 2147483648u; }),
+      "accessor 0");
   add("count_2e31_no_view.gltf", edited([](json& d) {
         d["accessors"][0].erase("bufferView");
         d["accessors"][0]["count"] = 2147483648u;
-      }), "count");
-  add("buffer_1e12.gltf", edited([](json& d) { d["buffers"][0]["byteLength"] = 1000000000000ull; }));
-  add("view_1e12.gltf", edited([](json& d) { d["bufferViews"][0]["byteLength"] = 1000000000000ull; }));
-  add("offset_max.gltf", edited([](json& d) { d["accessors"][0]["byteOffset"] = 18446744073709551612ull; }));
+      }),
+      "count");
+  add("buffer_1e12.gltf",
+      edited([](json& d) { d["buffers"][0]["byteLength"] = 1000000000000ull; }));
+  add("view_1e12.gltf",
+      edited([](json& d) { d["bufferViews"][0]["byteLength"] = 1000000000000ull; }));
+  add("offset_max.gltf",
+      edited([](json& d) { d["accessors"][0]["byteOffset"] = 18446744073709551612ull; }));
   add("stride_huge.gltf", edited([](json& d) { d["bufferViews"][0]["byteStride"] = 2147483644u; }));
   {
     json doc = triangle_doc(true);
@@ -213,16 +234,19 @@ std::vector<HostileFile> hostile_files() {
   }
   {
     Bytes truncated = triangle_glb();
-    truncated.resize(truncated.size() - 20);  // inside the BIN chunk, the header's total still says more
+    truncated.resize(truncated.size() -
+                     20);  // inside the BIN chunk, the header's total still says more
     add("glb_truncated.glb", truncated);
   }
 
   // Accessors and indices out of range.
-  add("accessor_past_view.gltf", edited([](json& d) { d["accessors"][0]["byteOffset"] = 4; }), "accessor 0");
-  add("view_past_buffer.gltf", edited([](json& d) { d["bufferViews"][0]["byteOffset"] = 8; }), "bufferView 0");
-  add("missing_accessor.gltf", edited([](json& d) {
-        d["meshes"][0]["primitives"][0]["attributes"]["POSITION"] = 7;
-      }), "accessor");
+  add("accessor_past_view.gltf", edited([](json& d) { d["accessors"][0]["byteOffset"] = 4; }),
+      "accessor 0");
+  add("view_past_buffer.gltf", edited([](json& d) { d["bufferViews"][0]["byteOffset"] = 8; }),
+      "bufferView 0");
+  add("missing_accessor.gltf",
+      edited([](json& d) { d["meshes"][0]["primitives"][0]["attributes"]["POSITION"] = 7; }),
+      "accessor");
   {
     // Index 60000 into 3 vertices.
     json doc = triangle_doc();
@@ -232,7 +256,8 @@ std::vector<HostileFile> hostile_files() {
     bin.insert(bin.end(), index_bytes.begin(), index_bytes.end());
     doc["buffers"][0] = {{"byteLength", bin.size()}, {"uri", data_uri(bin)}};
     doc["bufferViews"].push_back({{"buffer", 0}, {"byteOffset", 36}, {"byteLength", 6}});
-    doc["accessors"].push_back({{"bufferView", 1}, {"componentType", kU16}, {"count", 3}, {"type", "SCALAR"}});
+    doc["accessors"].push_back(
+        {{"bufferView", 1}, {"componentType", kU16}, {"count", 3}, {"type", "SCALAR"}});
     doc["meshes"][0]["primitives"][0]["indices"] = 1;
     add("index_past_vertices.gltf", to_bytes(doc.dump()), "60000");
   }
@@ -240,14 +265,16 @@ std::vector<HostileFile> hostile_files() {
         d["accessors"][0]["sparse"] = {{"count", 1000},
                                        {"indices", {{"bufferView", 0}, {"componentType", kU16}}},
                                        {"values", {{"bufferView", 0}}}};
-      }), "sparse");
+      }),
+      "sparse");
   add("sparse_index.gltf", edited([](json& d) {
         // The sparse index is the u16 at byte 14: the high half of 1.0f, 0x3F80 = 16256 >= 3.
         d["bufferViews"].push_back({{"buffer", 0}, {"byteOffset", 14}, {"byteLength", 2}});
         d["accessors"][0]["sparse"] = {{"count", 1},
                                        {"indices", {{"bufferView", 1}, {"componentType", kU16}}},
                                        {"values", {{"bufferView", 0}}}};
-      }), "sparse index");
+      }),
+      "sparse index");
   {
     // NaN and Inf positions in the buffer.
     std::vector<float> bad = kTriangle;
@@ -260,15 +287,18 @@ std::vector<HostileFile> hostile_files() {
 
   // Broken references and graphs.
   add("missing_mesh.gltf", edited([](json& d) { d["nodes"][0]["mesh"] = 3; }), "mesh");
-  add("missing_material.gltf", edited([](json& d) { d["meshes"][0]["primitives"][0]["material"] = 2; }), "material");
-  add("bad_mode.gltf", edited([](json& d) { d["meshes"][0]["primitives"][0]["mode"] = 9; }), "mode");
+  add("missing_material.gltf",
+      edited([](json& d) { d["meshes"][0]["primitives"][0]["material"] = 2; }), "material");
+  add("bad_mode.gltf", edited([](json& d) { d["meshes"][0]["primitives"][0]["mode"] = 9; }),
+      "mode");
   add("missing_scene.gltf", edited([](json& d) { d["scene"] = 4; }), "scene");
   add("missing_child.gltf", edited([](json& d) { d["nodes"][0]["children"] = {99999}; }), "99999");
   add("self_child.gltf", edited([](json& d) { d["nodes"][0]["children"] = {0}; }), "node 0");
   add("mutual_children.gltf", edited([](json& d) {
         d["nodes"][0]["children"] = {1};
         d["nodes"].push_back({{"children", {0}}});
-      }), "node");
+      }),
+      "node");
   add("cycle_without_root.gltf", edited([](json& d) {
         // No scenes: roots are nodes nobody names as a child, and here there are none.
         d.erase("scenes");
@@ -285,20 +315,28 @@ std::vector<HostileFile> hostile_files() {
         d["nodes"][0]["matrix"] = huge;
         d["nodes"][0]["children"] = {1};
         d["nodes"].push_back({{"matrix", huge}, {"mesh", 0}});
-      }), "non-finite");
-  add("matrix_1e400.gltf", to_bytes(R"({"asset":{"version":"2.0"},"nodes":[{"matrix":[1e400,0,0,0,0,1,0,0,0,0,1,0,0,0,0,1]}]})"));
+      }),
+      "non-finite");
+  add("matrix_1e400.gltf",
+      to_bytes(
+          R"({"asset":{"version":"2.0"},"nodes":[{"matrix":[1e400,0,0,0,0,1,0,0,0,0,1,0,0,0,0,1]}]})"));
   add("scale_overflow.gltf", edited([](json& d) {
         d["nodes"][0]["scale"] = {1e200, 1e200, 1e200};
         d["nodes"][0]["translation"] = {1e200, 0, 0};
         d["nodes"][0].erase("mesh");
         d["nodes"][0]["children"] = {1};
         d["nodes"].push_back({{"scale", {1e200, 1e200, 1e200}}, {"mesh", 0}});
-      }), "non-finite");
-  add("zero_quaternion.gltf", edited([](json& d) { d["nodes"][0]["rotation"] = {0, 0, 0, 0}; }), "rotation");
+      }),
+      "non-finite");
+  add("zero_quaternion.gltf", edited([](json& d) {
+        d["nodes"][0]["rotation"] = {0, 0, 0, 0};
+      }),
+      "rotation");
   {
     // 1e400 overflows to infinity where the JSON is parsed (the text, not a C++ constant).
     std::string text = to_bytes_text(edited([](json& d) {
-      d["cameras"] = json::array({{{"type", "perspective"}, {"perspective", {{"yfov", 12345.0}, {"znear", 0.1}}}}});
+      d["cameras"] = json::array(
+          {{{"type", "perspective"}, {"perspective", {{"yfov", 12345.0}, {"znear", 0.1}}}}});
       d["nodes"][0]["camera"] = 0;
     }));
     text.replace(text.find("12345.0"), 7, "1e400");
@@ -306,21 +344,25 @@ std::vector<HostileFile> hostile_files() {
   }
 
   // Bad data URIs.
-  add("base64_garbage.gltf", edited([](json& d) { d["buffers"][0]["uri"] = "data:application/octet-stream;base64,!!!!****"; }));
-  add("base64_short.gltf", edited([](json& d) { d["buffers"][0]["uri"] = data_uri(Bytes(20, 7)); }));
+  add("base64_garbage.gltf", edited([](json& d) {
+        d["buffers"][0]["uri"] = "data:application/octet-stream;base64,!!!!****";
+      }));
+  add("base64_short.gltf",
+      edited([](json& d) { d["buffers"][0]["uri"] = data_uri(Bytes(20, 7)); }));
   add("base64_truncated.gltf", edited([](json& d) {
         std::string uri = d["buffers"][0]["uri"];
         d["buffers"][0]["uri"] = uri.substr(0, uri.size() - 5);
       }));
-  add("data_uri_no_base64.gltf", edited([](json& d) { d["buffers"][0]["uri"] = "data:application/octet-stream,AAAA"; }));
+  add("data_uri_no_base64.gltf",
+      edited([](json& d) { d["buffers"][0]["uri"] = "data:application/octet-stream,AAAA"; }));
   return files;
 }
 
 // External URIs that leave the scene folder. `secret.bin` exists next to the folder, so a loader
 // that followed the path would find a valid buffer: the refusal is the only way to fail.
 std::vector<std::string> escaping_uris(const std::string& folder) {
-  return {"../secret.bin", "sub/../../secret.bin", "..\\secret.bin", folder + "/../secret.bin",
-          "/etc/passwd", "file:///etc/passwd"};
+  return {"../secret.bin",           "sub/../../secret.bin", "..\\secret.bin",
+          folder + "/../secret.bin", "/etc/passwd",          "file:///etc/passwd"};
 }
 
 Bytes with_buffer_uri(const std::string& uri) {
@@ -359,8 +401,10 @@ std::string read_text(const std::string& path) {
 std::string quote(const std::string& text) {
   std::string quoted = "'";
   for (const char c : text) {
-    if (c == '\'') quoted += "'\\''";
-    else quoted += c;
+    if (c == '\'')
+      quoted += "'\\''";
+    else
+      quoted += c;
   }
   return quoted + "'";
 }
@@ -383,12 +427,14 @@ bool is_one_error_line(const std::string& err) {
 }
 
 // `softao render FILE` with every output requested: must fail cleanly and write nothing.
-void check_cli_refuses(const std::string& scene_path, const std::string& folder, const std::string& extra = "") {
+void check_cli_refuses(const std::string& scene_path, const std::string& folder,
+                       const std::string& extra = "") {
   const std::string out = folder + "/cli_out.ppm";
   const std::string ao = folder + "/cli_ao.pfm";
   const std::string stats = folder + "/cli_stats.json";
-  const Run run = softao_cli("render " + quote(scene_path) + " --size 32x24 --threads 2 -o " + quote(out) +
-                             " --ao-out " + quote(ao) + " --stats-json " + quote(stats) + " " + extra);
+  const Run run =
+      softao_cli("render " + quote(scene_path) + " --size 32x24 --threads 2 -o " + quote(out) +
+                 " --ao-out " + quote(ao) + " --stats-json " + quote(stats) + " " + extra);
   INFO(scene_path << " " << extra << " -> exit " << run.exit_code << ", stderr: " << run.err);
   CHECK(run.exit_code > 0);
   CHECK(is_one_error_line(run.err));
@@ -409,7 +455,8 @@ softao::FrameSettings settings_for(const Scene& scene, int width, int height, so
   softao::FrameSettings settings;
   settings.width = width;
   settings.height = height;
-  const Status camera = softao::resolve_camera(scene, scene.world_bounds(), {}, width, height, settings.camera);
+  const Status camera =
+      softao::resolve_camera(scene, scene.world_bounds(), {}, width, height, settings.camera);
   REQUIRE(camera.ok());
   settings.ao.mode = mode;
   settings.ao.radius = static_cast<float>(0.04 * scene.world_bounds().half_diagonal());
@@ -470,8 +517,10 @@ std::size_t depth_mismatches(const softao::GBuffer& a, const softao::GBuffer& b,
   for (std::size_t i = 0; i < a.pixel_count(); ++i) {
     const float za = a.depth[i];
     const float zb = b.depth[i];
-    if ((za > 0.0f) != (zb > 0.0f)) ++mismatches;
-    else if (za > 0.0f && std::abs(za - zb) > relative * za) ++mismatches;
+    if ((za > 0.0f) != (zb > 0.0f))
+      ++mismatches;
+    else if (za > 0.0f && std::abs(za - zb) > relative * za)
+      ++mismatches;
   }
   return mismatches;
 }
@@ -509,13 +558,15 @@ TEST_CASE("hostile glTF files are refused with one line, from disk and from memo
     if (file.from_memory) {
       Scene scene;
       const bool binary = file.name.ends_with(".glb");
-      const Status status = softao::load_gltf_from_memory(file.bytes.data(), file.bytes.size(), folder, binary, scene);
+      const Status status = softao::load_gltf_from_memory(file.bytes.data(), file.bytes.size(),
+                                                          folder, binary, scene);
       check_refusal(status, scene, file.mention);
     }
   }
 }
 
-TEST_CASE("hostile glTF files through the CLI: non-zero exit, one line, no output file", "[hostile][cli]") {
+TEST_CASE("hostile glTF files through the CLI: non-zero exit, one line, no output file",
+          "[hostile][cli]") {
   const std::string folder = fresh_folder("hostile_cli");
   for (const HostileFile& file : hostile_files()) {
     const std::string path = folder + "/" + file.name;
@@ -543,9 +594,11 @@ TEST_CASE("external URIs outside the scene folder are refused, inside it they lo
     write_file(path, bytes);
     Scene scene;
     check_refusal(softao::load_gltf(path, scene), scene, "");
-    check_refusal(softao::load_gltf_from_memory(bytes.data(), bytes.size(), folder, false, scene), scene, "");
+    check_refusal(softao::load_gltf_from_memory(bytes.data(), bytes.size(), folder, false, scene),
+                  scene, "");
     // No folder at all: nothing external is read.
-    check_refusal(softao::load_gltf_from_memory(bytes.data(), bytes.size(), "", false, scene), scene, "");
+    check_refusal(softao::load_gltf_from_memory(bytes.data(), bytes.size(), "", false, scene),
+                  scene, "");
     check_cli_refuses(path, folder);
   }
   // The same file with the buffer inside the folder loads.
@@ -558,23 +611,27 @@ TEST_CASE("external URIs outside the scene folder are refused, inside it they lo
   CHECK(scene.triangle_count() == 1);
   // ... but not from memory without a folder.
   const Bytes bytes = with_buffer_uri("inside.bin");
-  check_refusal(softao::load_gltf_from_memory(bytes.data(), bytes.size(), "", false, scene), scene, "");
+  check_refusal(softao::load_gltf_from_memory(bytes.data(), bytes.size(), "", false, scene), scene,
+                "");
 }
 
 TEST_CASE("image bombs are never decoded: huge declared images load instantly", "[hostile]") {
   // A PNG header declaring 65535 x 65535 RGBA (16 GiB decoded) with a truncated body, as a data
   // URI and as an external file (also outside the folder): textures are never decoded nor read.
   const std::string folder = fresh_folder("hostile_images");
-  const Bytes png = {0x89, 'P', 'N', 'G', '\r', '\n', 0x1A, '\n', 0, 0, 0, 13, 'I', 'H', 'D', 'R',
-                     0, 0, 0xFF, 0xFF, 0, 0, 0xFF, 0xFF, 8, 6, 0, 0, 0, 0x12, 0x34, 0x56, 0x78};
+  const Bytes png = {0x89, 'P',  'N', 'G', '\r', '\n', 0x1A, '\n', 0,    0,    0,
+                     13,   'I',  'H', 'D', 'R',  0,    0,    0xFF, 0xFF, 0,    0,
+                     0xFF, 0xFF, 8,   6,   0,    0,    0,    0x12, 0x34, 0x56, 0x78};
   write_file(folder + "/bomb.png", png);
-  for (const std::string& uri : {std::string("data:image/png;base64,") + base64(png), std::string("bomb.png"),
-                                 std::string("../bomb.png"), std::string("/etc/passwd")}) {
+  for (const std::string& uri :
+       {std::string("data:image/png;base64,") + base64(png), std::string("bomb.png"),
+        std::string("../bomb.png"), std::string("/etc/passwd")}) {
     INFO("image uri " << uri.substr(0, 40));
     json doc = triangle_doc();
     doc["images"] = json::array({{{"uri", uri}}});
     doc["textures"] = json::array({{{"source", 0}}});
-    doc["materials"] = json::array({{{"pbrMetallicRoughness", {{"baseColorTexture", {{"index", 0}}}}}}});
+    doc["materials"] =
+        json::array({{{"pbrMetallicRoughness", {{"baseColorTexture", {{"index", 0}}}}}}});
     doc["meshes"][0]["primitives"][0]["material"] = 0;
     const std::string path = folder + "/scene.gltf";
     write_file(path, to_bytes(doc.dump()));
@@ -585,14 +642,16 @@ TEST_CASE("image bombs are never decoded: huge declared images load instantly", 
     CHECK(scene.triangle_count() == 1);
     const std::string out = folder + "/bomb_out.ppm";
     std::filesystem::remove(out);
-    const Run run = softao_cli("render " + quote(path) + " --size 32x24 --threads 2 -o " + quote(out));
+    const Run run =
+        softao_cli("render " + quote(path) + " --size 32x24 --threads 2 -o " + quote(out));
     INFO(run.err);
     CHECK(run.exit_code == 0);
     CHECK(file_exists(out));
   }
 }
 
-TEST_CASE("deep hierarchies: 1000 levels load, 100000 are refused without a stack overflow", "[hostile]") {
+TEST_CASE("deep hierarchies: 1000 levels load, 100000 are refused without a stack overflow",
+          "[hostile]") {
   const std::string folder = fresh_folder("hostile_deep");
   const std::string ok_path = folder + "/deep_1000.gltf";
   write_file(ok_path, to_bytes(deep_chain(1000).dump()));
@@ -655,7 +714,8 @@ TEST_CASE("resource bounds: absurd sizes and counts are clear errors", "[hostile
   for (const std::string size : {"16384x1", "1x16384"}) {
     const std::string out = folder + "/strip.pfm";
     std::filesystem::remove(out);
-    const Run run = softao_cli("render builtin:default --threads 2 --size " + size + " --ao-out " + quote(out));
+    const Run run =
+        softao_cli("render builtin:default --threads 2 --size " + size + " --ao-out " + quote(out));
     INFO(size << ": " << run.err);
     CHECK(run.exit_code == 0);
     CHECK(file_exists(out));
@@ -665,7 +725,8 @@ TEST_CASE("resource bounds: absurd sizes and counts are clear errors", "[hostile
 // =============================================================================================
 // Stiff and extreme numerics through the Renderer
 
-TEST_CASE("a scene offset by 1e6 renders the same depth image as at the origin", "[hostile][numerics]") {
+TEST_CASE("a scene offset by 1e6 renders the same depth image as at the origin",
+          "[hostile][numerics]") {
   const Scene scene = builtin("default");
   softao::FrameSettings settings = settings_for(scene, 160, 120, softao::AoMode::kHbao);
   const Frame at_origin = render_frame(scene, settings);
@@ -713,10 +774,12 @@ TEST_CASE("near/far 1e-3/1e4 (ratio 1e7) keeps depth and AO", "[hostile][numeric
   CHECK(ao_far <= framed.result.ao.size() / 100);
 }
 
-TEST_CASE("AO radius from 1e-6 to 1e6 of the scene size stays in [0, 1] without NaN", "[hostile][numerics]") {
+TEST_CASE("AO radius from 1e-6 to 1e6 of the scene size stays in [0, 1] without NaN",
+          "[hostile][numerics]") {
   const Scene scene = builtin("default");
   const double size = 2.0 * scene.world_bounds().half_diagonal();
-  for (const softao::AoMode mode : {softao::AoMode::kHbao, softao::AoMode::kSsao, softao::AoMode::kUnsharp}) {
+  for (const softao::AoMode mode :
+       {softao::AoMode::kHbao, softao::AoMode::kSsao, softao::AoMode::kUnsharp}) {
     for (const double factor : {1e-6, 1e-3, 1.0, 1e3, 1e6}) {
       INFO("mode " << static_cast<int>(mode) << " R = " << factor << " x scene size");
       softao::FrameSettings settings = settings_for(scene, 96, 72, mode);
@@ -733,7 +796,8 @@ TEST_CASE("AO radius from 1e-6 to 1e6 of the scene size stays in [0, 1] without 
   }
 }
 
-TEST_CASE("slivers, needles, triangles through the eye plane and grazing views stay finite", "[hostile][numerics]") {
+TEST_CASE("slivers, needles, triangles through the eye plane and grazing views stay finite",
+          "[hostile][numerics]") {
   softao::FrameSettings settings;
   settings.width = 128;
   settings.height = 96;
@@ -751,7 +815,9 @@ TEST_CASE("slivers, needles, triangles through the eye plane and grazing views s
       const float width = std::pow(10.0f, -1.0f - 0.03f * static_cast<float>(i));  // 1e-1 .. 1e-7
       // A needle 10 units long along -Z and a sliver across the view.
       p.insert(p.end(), {{x, -0.5f, -1.0f}, {x + width, -0.5f, -1.0f}, {x, -0.5f, -11.0f}});
-      p.insert(p.end(), {{-3.0f, 0.2f + width, -3.0f}, {3.0f, 0.2f + 0.01f * x, -3.0f}, {3.0f, 0.2f + 0.01f * x + width, -3.0f}});
+      p.insert(p.end(), {{-3.0f, 0.2f + width, -3.0f},
+                         {3.0f, 0.2f + 0.01f * x, -3.0f},
+                         {3.0f, 0.2f + 0.01f * x + width, -3.0f}});
     }
     p.insert(p.end(), {{-50, -50, -20}, {50, -50, -20}, {0, 50, -20}});  // backdrop
     for (const softao::AoMode mode : {softao::AoMode::kHbao, softao::AoMode::kSsao}) {
@@ -761,9 +827,9 @@ TEST_CASE("slivers, needles, triangles through the eye plane and grazing views s
   }
   SECTION("triangles through the eye plane and through the eye") {
     const std::vector<glm::vec3> p = {
-        {-1, -1, 1}, {1, -1, 1}, {0, 1, -5},        // crosses z = 0 (behind and in front)
-        {0, 0, 0}, {2, -1, -3}, {-2, -1, -3},       // one vertex exactly at the eye
-        {-5, 0.5f, 0}, {5, 0.5f, 0}, {0, 0.5f, -8}, // two vertices in the eye plane
+        {-1, -1, 1},     {1, -1, 1},     {0, 1, -5},     // crosses z = 0 (behind and in front)
+        {0, 0, 0},       {2, -1, -3},    {-2, -1, -3},   // one vertex exactly at the eye
+        {-5, 0.5f, 0},   {5, 0.5f, 0},   {0, 0.5f, -8},  // two vertices in the eye plane
         {-50, -50, -20}, {50, -50, -20}, {0, 50, -20}};
     for (const softao::AoMode mode : {softao::AoMode::kHbao, softao::AoMode::kSsao}) {
       settings.ao.mode = mode;
@@ -775,11 +841,12 @@ TEST_CASE("slivers, needles, triangles through the eye plane and grazing views s
     }
   }
   SECTION("grazing views of a huge floor") {
-    const std::vector<glm::vec3> floor = {{-1e4f, 0, 1e4f}, {1e4f, 0, 1e4f}, {1e4f, 0, -1e4f},
+    const std::vector<glm::vec3> floor = {{-1e4f, 0, 1e4f}, {1e4f, 0, 1e4f},  {1e4f, 0, -1e4f},
                                           {-1e4f, 0, 1e4f}, {1e4f, 0, -1e4f}, {-1e4f, 0, -1e4f}};
     for (const double height : {1e-2, 1e-4}) {
       settings.camera.eye = {0, height, 0};
-      settings.camera.target = {0, 0, -1e3};  // the eye ray meets the floor at ~0.06 degrees and less
+      settings.camera.target = {0, 0,
+                                -1e3};  // the eye ray meets the floor at ~0.06 degrees and less
       settings.camera.znear = height * 1e-2;  // the floor below the eye is closer than `height`
       settings.camera.zfar = 1e4;
       for (const softao::AoMode mode : {softao::AoMode::kHbao, softao::AoMode::kSsao}) {
@@ -792,12 +859,13 @@ TEST_CASE("slivers, needles, triangles through the eye plane and grazing views s
   }
 }
 
-TEST_CASE("NaN and Inf vertices through the library API are dropped, never drawn", "[hostile][numerics]") {
+TEST_CASE("NaN and Inf vertices through the library API are dropped, never drawn",
+          "[hostile][numerics]") {
   const float nan = std::numeric_limits<float>::quiet_NaN();
   const float inf = std::numeric_limits<float>::infinity();
-  const std::vector<glm::vec3> p = {{nan, 0, -2}, {1, 0, -2}, {0, 1, -2},      {-1, 0, -2}, {inf, 0, -2},
-                                    {0, 1, -2},   {0, 0, -inf}, {1, 1, -2},    {0, -1, -2}, {-50, -50, -20},
-                                    {50, -50, -20}, {0, 50, -20}};
+  const std::vector<glm::vec3> p = {{nan, 0, -2}, {1, 0, -2},      {0, 1, -2},     {-1, 0, -2},
+                                    {inf, 0, -2}, {0, 1, -2},      {0, 0, -inf},   {1, 1, -2},
+                                    {0, -1, -2},  {-50, -50, -20}, {50, -50, -20}, {0, 50, -20}};
   softao::FrameSettings settings;
   settings.width = 64;
   settings.height = 48;
@@ -835,7 +903,8 @@ TEST_CASE("image sides of 1 and 16384 render, 16385 is refused", "[hostile][nume
   }
 }
 
-TEST_CASE("a frame leaves the caller's floating-point mode (FTZ/DAZ) as it was", "[hostile][numerics][threads]") {
+TEST_CASE("a frame leaves the caller's floating-point mode (FTZ/DAZ) as it was",
+          "[hostile][numerics][threads]") {
   const Scene scene = builtin("default");
   const unsigned int saved = _mm_getcsr();
   constexpr unsigned int kFtzDaz = 0x8040;  // flush-to-zero (bit 15) | denormals-are-zero (bit 6)

@@ -22,7 +22,9 @@ std::vector<unsigned char> read_bytes(const std::string& path) {
   return {std::istreambuf_iterator<char>(file), std::istreambuf_iterator<char>()};
 }
 
-std::vector<unsigned char> to_bytes(const std::string& text) { return {text.begin(), text.end()}; }
+std::vector<unsigned char> to_bytes(const std::string& text) {
+  return {text.begin(), text.end()};
+}
 
 void append_float(std::vector<unsigned char>& bytes, float value, bool big_endian) {
   std::uint32_t bits = std::bit_cast<std::uint32_t>(value);
@@ -122,19 +124,19 @@ TEST_CASE("malformed PFM input is rejected with a message naming the file", "[io
     CHECK(status.message().find('\n') == std::string::npos);
   };
   rejects("", 0);
-  rejects("P6\n1 1\n255\n", 1);          // a PPM
-  rejects("PX\n1 1\n-1.0\n", 1);         // bad magic
-  rejects("Pf\n0 1\n-1.0\n", 1);         // zero width
-  rejects("Pf\n-1 1\n-1.0\n", 1);        // negative width
-  rejects("Pf\n1x 1\n-1.0\n", 1);        // trailing garbage
-  rejects("Pf\n1\n", 0);                 // missing height and scale
-  rejects("Pf\n1 1\n0.0\n", 1);          // zero scale
-  rejects("Pf\n1 1\nnan\n", 1);          // NaN scale
-  rejects("Pf\n1 1\n-1.0", 0);           // header not terminated
-  rejects("Pf\n2 2\n-1.0\n", 3);         // truncated data
-  rejects("PF\n2 1\n-1.0\n", 5);         // truncated 3-channel data
-  rejects("Pf\n99999999 99999999\n-1.0\n", 1);  // absurd size
-  rejects("Pf\n65536 65536\n-1.0\n", 1);        // too many pixels
+  rejects("P6\n1 1\n255\n", 1);                      // a PPM
+  rejects("PX\n1 1\n-1.0\n", 1);                     // bad magic
+  rejects("Pf\n0 1\n-1.0\n", 1);                     // zero width
+  rejects("Pf\n-1 1\n-1.0\n", 1);                    // negative width
+  rejects("Pf\n1x 1\n-1.0\n", 1);                    // trailing garbage
+  rejects("Pf\n1\n", 0);                             // missing height and scale
+  rejects("Pf\n1 1\n0.0\n", 1);                      // zero scale
+  rejects("Pf\n1 1\nnan\n", 1);                      // NaN scale
+  rejects("Pf\n1 1\n-1.0", 0);                       // header not terminated
+  rejects("Pf\n2 2\n-1.0\n", 3);                     // truncated data
+  rejects("PF\n2 1\n-1.0\n", 5);                     // truncated 3-channel data
+  rejects("Pf\n99999999 99999999\n-1.0\n", 1);       // absurd size
+  rejects("Pf\n65536 65536\n-1.0\n", 1);             // too many pixels
   rejects("Pf\n1 99999999999999999999\n-1.0\n", 1);  // overflowing number
 }
 

@@ -57,7 +57,8 @@ Camera origin_camera(double znear = 0.01, double zfar = 100.0, double fov = 90.0
 
 // World point of image position (sx, sy) (pixels, y down) at depth 1 for origin_camera, S×S.
 glm::vec3 at_pixel(double sx, double sy, int size) {
-  return {static_cast<float>(sx * 2.0 / size - 1.0), static_cast<float>(1.0 - sy * 2.0 / size), -1.0f};
+  return {static_cast<float>(sx * 2.0 / size - 1.0), static_cast<float>(1.0 - sy * 2.0 / size),
+          -1.0f};
 }
 
 GBuffer render(const Scene& scene, const Camera& camera, int w, int h, int threads = 2,
@@ -100,14 +101,16 @@ Truth brute_force(const Camera& cam, int w, int h, int x, int y, glm::dvec3 a, g
   const bool centre = ray_hits(cam, w, h, x + 0.5, y + 0.5, a, b, c);
   const double d[4][2] = {{-eps, -eps}, {eps, -eps}, {-eps, eps}, {eps, eps}};
   for (const auto& o : d) {
-    if (ray_hits(cam, w, h, x + 0.5 + o[0], y + 0.5 + o[1], a, b, c) != centre) return Truth::kAmbiguous;
+    if (ray_hits(cam, w, h, x + 0.5 + o[0], y + 0.5 + o[1], a, b, c) != centre)
+      return Truth::kAmbiguous;
   }
   return centre ? Truth::kIn : Truth::kOut;
 }
 
 }  // namespace
 
-TEST_CASE("a fan of 1024 slivers around a pixel centre covers every pixel exactly once", "[raster]") {
+TEST_CASE("a fan of 1024 slivers around a pixel centre covers every pixel exactly once",
+          "[raster]") {
   const int size = 256;
   const double cx = 100.5, cy = 120.5, radius = 90.0;
   std::vector<glm::vec3> p{at_pixel(cx, cy, size)};
@@ -118,7 +121,8 @@ TEST_CASE("a fan of 1024 slivers around a pixel centre covers every pixel exactl
   }
   std::vector<std::uint32_t> idx;
   for (int i = 0; i < n; ++i) {
-    idx.insert(idx.end(), {0u, static_cast<std::uint32_t>(1 + i), static_cast<std::uint32_t>(1 + (i + 1) % n)});
+    idx.insert(idx.end(), {0u, static_cast<std::uint32_t>(1 + i),
+                           static_cast<std::uint32_t>(1 + (i + 1) % n)});
   }
   Builder b;
   b.add(p, idx);
@@ -142,7 +146,8 @@ TEST_CASE("a fan of 1024 slivers around a pixel centre covers every pixel exactl
   REQUIRE(g.fragments[120 * size + 100] == 1);
 }
 
-TEST_CASE("a jittered grid and a tessellated sphere have no cracks and no double coverage", "[raster]") {
+TEST_CASE("a jittered grid and a tessellated sphere have no cracks and no double coverage",
+          "[raster]") {
   const int size = 200;
   SECTION("grid") {
     std::mt19937 rng(7);
@@ -185,7 +190,8 @@ TEST_CASE("a jittered grid and a tessellated sphere have no cracks and no double
       const double theta = kPi * r / rings;
       for (int s = 0; s <= segments; ++s) {
         const double phi = 2 * kPi * s / segments;
-        p.emplace_back(std::sin(theta) * std::cos(phi), std::cos(theta), std::sin(theta) * std::sin(phi));
+        p.emplace_back(std::sin(theta) * std::cos(phi), std::cos(theta),
+                       std::sin(theta) * std::sin(phi));
       }
     }
     for (int r = 0; r < rings; ++r) {
@@ -245,7 +251,8 @@ TEST_CASE("top-left fill rule on pixel centres exactly on edges and vertices", "
   SECTION("horizontal and vertical edges alone") {
     // A triangle with a horizontal top edge and a vertical left edge through centres.
     Builder builder;
-    builder.add({at_pixel(2.5, 2.5, size), at_pixel(2.5, 12.5, size), at_pixel(12.5, 2.5, size)}, {0, 1, 2});
+    builder.add({at_pixel(2.5, 2.5, size), at_pixel(2.5, 12.5, size), at_pixel(12.5, 2.5, size)},
+                {0, 1, 2});
     const GBuffer g = render(builder.scene, cam, size, size);
     REQUIRE(g.fragments[2 * size + 2] == 1);   // top-left vertex: on a top and a left edge
     REQUIRE(g.fragments[2 * size + 7] == 1);   // on the top edge
@@ -257,7 +264,8 @@ TEST_CASE("top-left fill rule on pixel centres exactly on edges and vertices", "
   }
 }
 
-TEST_CASE("coverage matches a double-precision ray caster on thousands of random triangles", "[raster]") {
+TEST_CASE("coverage matches a double-precision ray caster on thousands of random triangles",
+          "[raster]") {
   const int w = 96, h = 64;
   const Camera cam = origin_camera(0.05, 1000.0, 70.0);
   std::mt19937 rng(1234);
@@ -298,7 +306,10 @@ TEST_CASE("coverage matches a double-precision ray caster on thousands of random
         ++compared;
         if (got != (truth == Truth::kIn)) {
           if (mismatched < 5) {
-            WARN("mismatch trial " << trial << " px " << x << "," << y << " got " << got << " v0 " << v[0].x << "," << v[0].y << "," << v[0].z << " v1 " << v[1].x << "," << v[1].y << "," << v[1].z << " v2 " << v[2].x << "," << v[2].y << "," << v[2].z);
+            WARN("mismatch trial " << trial << " px " << x << "," << y << " got " << got << " v0 "
+                                   << v[0].x << "," << v[0].y << "," << v[0].z << " v1 " << v[1].x
+                                   << "," << v[1].y << "," << v[1].z << " v2 " << v[2].x << ","
+                                   << v[2].y << "," << v[2].z);
           }
           ++mismatched;
         }
@@ -313,12 +324,14 @@ TEST_CASE("coverage matches a double-precision ray caster on thousands of random
   REQUIRE(mismatched == 0);
 }
 
-TEST_CASE("clipping: camera inside a box, triangles behind the eye, crossing near, huge vertices", "[raster]") {
+TEST_CASE("clipping: camera inside a box, triangles behind the eye, crossing near, huge vertices",
+          "[raster]") {
   const int w = 64, h = 48;
   const Camera cam = origin_camera(0.01, 100.0, 60.0);
   SECTION("inside a double-sided box every pixel is covered exactly once") {
     std::vector<glm::vec3> p;
-    for (int i = 0; i < 8; ++i) p.emplace_back((i & 1) ? 1.f : -1.f, (i & 2) ? 1.f : -1.f, (i & 4) ? 1.f : -1.f);
+    for (int i = 0; i < 8; ++i)
+      p.emplace_back((i & 1) ? 1.f : -1.f, (i & 2) ? 1.f : -1.f, (i & 4) ? 1.f : -1.f);
     const std::vector<std::uint32_t> idx = {0, 1, 3, 0, 3, 2, 4, 6, 7, 4, 7, 5, 0, 4, 5, 0, 5, 1,
                                             2, 3, 7, 2, 7, 6, 0, 2, 6, 0, 6, 4, 1, 5, 7, 1, 7, 3};
     Builder b;
@@ -351,7 +364,8 @@ TEST_CASE("clipping: camera inside a box, triangles behind the eye, crossing nea
           bool in = false;
           for (auto tri : {std::array<int, 3>{0, 1, 2}, std::array<int, 3>{0, 2, 3}}) {
             const glm::dvec3 v[4] = {{-e, -1, e}, {e, -1, e}, {e, -1, -e}, {-e, -1, -e}};
-            const Truth t = brute_force(cam, w, h, x, y, v[tri[0]], v[tri[1]], v[tri[2]], 1.0 / 64.0);
+            const Truth t =
+                brute_force(cam, w, h, x, y, v[tri[0]], v[tri[1]], v[tri[2]], 1.0 / 64.0);
             if (t == Truth::kAmbiguous) any_truth = true;
             in = in || t == Truth::kIn;
           }
@@ -367,7 +381,8 @@ TEST_CASE("clipping: camera inside a box, triangles behind the eye, crossing nea
   }
 }
 
-TEST_CASE("stiff depth range: planes 1e-3 apart at distance 100 with near/far 1e-3/1e4", "[raster]") {
+TEST_CASE("stiff depth range: planes 1e-3 apart at distance 100 with near/far 1e-3/1e4",
+          "[raster]") {
   const Camera cam = origin_camera(1e-3, 1e4, 60.0);
   for (bool front_first : {false, true}) {
     Builder b;
@@ -398,9 +413,12 @@ TEST_CASE("image sizes 1x1, 7x3, 4097x17 and 7680x4320", "[raster]") {
   b.add({{-1e4f, -1e4f, -5}, {1e4f, -1e4f, -5}, {0, 1e4f, -5}}, {0, 1, 2});
   b.add({{-0.2f, -0.2f, -2}, {0.2f, -0.2f, -2}, {0, 0.2f, -2}}, {0, 1, 2});
   const Camera cam = origin_camera(0.1, 10.0, 60.0);
-  for (auto [w, h] : {std::pair{1, 1}, {7, 3}, {4097, 17}
+  for (auto [w, h] : {std::pair{1, 1},
+                      {7, 3},
+                      {4097, 17}
 #ifndef SOFTAO_SKIP_LARGE_TESTS  // 8K runs in the Release build only (too slow under sanitizers)
-                      , {7680, 4320}
+                      ,
+                      {7680, 4320}
 #endif
        }) {
     const GBuffer g = render(b.scene, cam, w, h);
@@ -409,7 +427,8 @@ TEST_CASE("image sizes 1x1, 7x3, 4097x17 and 7680x4320", "[raster]") {
     const std::size_t centre = static_cast<std::size_t>(h / 2) * w + w / 2;
     REQUIRE(std::abs(g.depth[centre] - 2.0f) < 1e-5f);
     for (std::size_t i = 0; i < g.pixel_count(); ++i) {
-      if (g.fragments[i] == 0 || g.depth[i] <= 0.0f) FAIL("pixel " << i << " of " << w << "x" << h << " uncovered");
+      if (g.fragments[i] == 0 || g.depth[i] <= 0.0f)
+        FAIL("pixel " << i << " of " << w << "x" << h << " uncovered");
     }
   }
   auto context = test::make_context(1);
@@ -441,13 +460,16 @@ Scene random_soup(int triangles, unsigned seed) {
 }
 }  // namespace
 
-TEST_CASE("bit-identical buffers for 1, 2 and 7 threads and for scalar vs AVX2", "[raster][threads]") {
+TEST_CASE("bit-identical buffers for 1, 2 and 7 threads and for scalar vs AVX2",
+          "[raster][threads]") {
   const Scene scene = random_soup(30000, 99);
   const Camera cam = origin_camera(0.5, 20.0, 60.0);
   const GBuffer reference = render(scene, cam, 333, 277, 1, SimdRequest::kScalar);
-  std::vector<std::pair<int, SimdRequest>> runs = {{2, SimdRequest::kScalar}, {7, SimdRequest::kScalar}};
+  std::vector<std::pair<int, SimdRequest>> runs = {{2, SimdRequest::kScalar},
+                                                   {7, SimdRequest::kScalar}};
   if (cpu_has_avx2()) {
-    runs.insert(runs.end(), {{1, SimdRequest::kAvx2}, {2, SimdRequest::kAvx2}, {7, SimdRequest::kAvx2}});
+    runs.insert(runs.end(),
+                {{1, SimdRequest::kAvx2}, {2, SimdRequest::kAvx2}, {7, SimdRequest::kAvx2}});
   }
   std::size_t covered = 0;
   for (std::size_t i = 0; i < reference.pixel_count(); ++i) covered += reference.depth[i] > 0.0f;
@@ -455,7 +477,8 @@ TEST_CASE("bit-identical buffers for 1, 2 and 7 threads and for scalar vs AVX2",
   for (auto [threads, simd] : runs) {
     const GBuffer g = render(scene, cam, 333, 277, threads, simd);
     INFO("threads " << threads << " simd " << (simd == SimdRequest::kAvx2 ? "avx2" : "scalar"));
-    REQUIRE(std::memcmp(g.depth.data(), reference.depth.data(), g.depth.size() * sizeof(float)) == 0);
+    REQUIRE(std::memcmp(g.depth.data(), reference.depth.data(), g.depth.size() * sizeof(float)) ==
+            0);
     REQUIRE(g.material == reference.material);
     REQUIRE(g.fragments == reference.fragments);
     REQUIRE(g.normal_x == reference.normal_x);
@@ -463,11 +486,14 @@ TEST_CASE("bit-identical buffers for 1, 2 and 7 threads and for scalar vs AVX2",
   }
 }
 
-TEST_CASE("non-finite vertices are dropped and counted; back faces culled per material", "[raster]") {
+TEST_CASE("non-finite vertices are dropped and counted; back faces culled per material",
+          "[raster]") {
   Builder b(false);
   const float nan = std::nanf("");
-  b.add({{-1, -1, -3}, {1, -1, -3}, {0, 1, -3}, {nan, 0, -3}, {0, INFINITY, -3}}, {0, 1, 2, 0, 3, 1, 0, 4, 1}, glm::dmat4(1.0), 0);
-  b.add({{-1, -1, -4}, {0, 1, -4}, {1, -1, -4}}, {0, 1, 2}, glm::dmat4(1.0), 0);  // clockwise: culled
+  b.add({{-1, -1, -3}, {1, -1, -3}, {0, 1, -3}, {nan, 0, -3}, {0, INFINITY, -3}},
+        {0, 1, 2, 0, 3, 1, 0, 4, 1}, glm::dmat4(1.0), 0);
+  b.add({{-1, -1, -4}, {0, 1, -4}, {1, -1, -4}}, {0, 1, 2}, glm::dmat4(1.0),
+        0);  // clockwise: culled
   RasterStats stats;
   const GBuffer g = render(b.scene, origin_camera(), 32, 32, 2, SimdRequest::kAuto, &stats);
   REQUIRE(stats.triangles_in == 4);

@@ -23,9 +23,12 @@ Scene make(const std::string& name) {
   return scene;
 }
 
-bool finite(const glm::dvec3& v) { return std::isfinite(v.x) && std::isfinite(v.y) && std::isfinite(v.z); }
+bool finite(const glm::dvec3& v) {
+  return std::isfinite(v.x) && std::isfinite(v.y) && std::isfinite(v.z);
+}
 
-// Closed convex meshes (boxes, spheres) must have every face normal pointing away from their centre.
+// Closed convex meshes (boxes, spheres) must have every face normal pointing away from their
+// centre.
 void check_outward(const softao::Mesh& mesh) {
   glm::dvec3 centre(0.0);
   for (const glm::vec3& p : mesh.positions) centre += glm::dvec3(p);
@@ -80,7 +83,8 @@ TEST_CASE("closed builtin meshes face outwards", "[scene]") {
   for (const std::string name : {"default", "cornell", "spheres", "city:2"}) {
     const Scene scene = make(name);
     for (const softao::Mesh& mesh : scene.meshes) {
-      const bool closed = mesh.positions.size() == 8 || mesh.name.find("sphere") != std::string::npos;
+      const bool closed =
+          mesh.positions.size() == 8 || mesh.name.find("sphere") != std::string::npos;
       if (closed) check_outward(mesh);
     }
   }
@@ -104,13 +108,16 @@ TEST_CASE("the cornell room is open towards +Z and double-sided", "[scene]") {
   const softao::Bounds bounds = scene.world_bounds();
   CHECK(bounds.max.z == Approx(1.0));
   bool any_double_sided = false;
-  for (const softao::Material& material : scene.materials) any_double_sided |= material.double_sided;
+  for (const softao::Material& material : scene.materials)
+    any_double_sided |= material.double_sided;
   CHECK(any_double_sided);
-  // No wall lies in the z = 1 plane: every triangle touching z = 1 is a floor, ceiling or side wall.
+  // No wall lies in the z = 1 plane: every triangle touching z = 1 is a floor, ceiling or side
+  // wall.
   for (const softao::Mesh& mesh : scene.meshes) {
     for (std::size_t t = 0; t < mesh.triangle_count(); ++t) {
       int at_front = 0;
-      for (int k = 0; k < 3; ++k) at_front += mesh.positions[mesh.indices[3 * t + k]].z > 0.999f ? 1 : 0;
+      for (int k = 0; k < 3; ++k)
+        at_front += mesh.positions[mesh.indices[3 * t + k]].z > 0.999f ? 1 : 0;
       CHECK(at_front < 3);
     }
   }
@@ -145,8 +152,9 @@ TEST_CASE("city:N has N² shared-mesh boxes of 12 triangles plus a 2-triangle gr
 }
 
 TEST_CASE("unknown or malformed builtin names are refused with the valid names", "[scene]") {
-  for (const std::string name : {"", "foo", "Default", "city", "city:", "city:0", "city:-1", "city:+4", "city:4x",
-                                 "city:2049", "city:99999999999", "city: 4"}) {
+  for (const std::string name :
+       {"", "foo", "Default", "city", "city:", "city:0", "city:-1", "city:+4", "city:4x",
+        "city:2049", "city:99999999999", "city: 4"}) {
     Scene scene;
     Status status = softao::make_builtin_scene(name, scene);
     INFO("'" << name << "' -> " << status.message());

@@ -7,11 +7,11 @@
 #include <algorithm>
 #include <cstdint>
 #include <cstdlib>
-#include <limits>
-#include <optional>
 #include <filesystem>
 #include <fstream>
+#include <limits>
 #include <map>
+#include <optional>
 #include <sstream>
 #include <string>
 #include <vector>
@@ -53,10 +53,10 @@ std::string read_text(const std::string& path) {
 
 TEST_CASE("Pareto front keeps exactly the undominated settings", "[sweep]") {
   std::vector<SweepRow> rows = {
-      row("hbao", "2x2", "none", 1.0, 0.10),      // fastest: on the front
-      row("hbao", "8x6", "none", 4.0, 0.05),      // on the front
-      row("hbao", "8x6", "gaussian", 5.0, 0.06),  // dominated by 8x6 none
-      row("ssao", "16", "none", 4.0, 0.07),       // same time as 8x6, worse: dominated
+      row("hbao", "2x2", "none", 1.0, 0.10),         // fastest: on the front
+      row("hbao", "8x6", "none", 4.0, 0.05),         // on the front
+      row("hbao", "8x6", "gaussian", 5.0, 0.06),     // dominated by 8x6 none
+      row("ssao", "16", "none", 4.0, 0.07),          // same time as 8x6, worse: dominated
       row("raytrace", "64spp", "none", 50.0, 0.01),  // most accurate: on the front
   };
   softao::cli::mark_pareto_front(rows);
@@ -86,7 +86,8 @@ TEST_CASE("sweep CSV, SVG and PNG have the expected shape", "[sweep]") {
                              "p99", "bias", "pareto"}) {
     CHECK(std::find(header.begin(), header.end(), column) != header.end());
   }
-  for (std::size_t i = 1; i < lines.size(); ++i) CHECK(split(lines[i], ',').size() == header.size());
+  for (std::size_t i = 1; i < lines.size(); ++i)
+    CHECK(split(lines[i], ',').size() == header.size());
   CHECK(lines[3].find(",inf,") != std::string::npos);
 
   const softao::cli::PlotText text{"test 64x48", "subtitle"};
@@ -98,12 +99,13 @@ TEST_CASE("sweep CSV, SVG and PNG have the expected shape", "[sweep]") {
   CHECK(svg.find("raytrace") != std::string::npos);
 
   const std::vector<std::uint8_t> pixels = softao::cli::sweep_png_pixels(rows, text);
-  REQUIRE(pixels.size() == static_cast<std::size_t>(softao::cli::kPlotWidth) *
-                               softao::cli::kPlotHeight * 3);
+  REQUIRE(pixels.size() ==
+          static_cast<std::size_t>(softao::cli::kPlotWidth) * softao::cli::kPlotHeight * 3);
   // Something was drawn in each series colour (hbao blue, unsharp green, raytrace red).
   std::map<std::uint32_t, int> colours;
   for (std::size_t i = 0; i < pixels.size(); i += 3) {
-    ++colours[(std::uint32_t{pixels[i]} << 16) | (std::uint32_t{pixels[i + 1]} << 8) | pixels[i + 2]];
+    ++colours[(std::uint32_t{pixels[i]} << 16) | (std::uint32_t{pixels[i + 1]} << 8) |
+              pixels[i + 2]];
   }
   CHECK(colours[0x1f77b4] > 20);
   CHECK(colours[0x2ca02c] > 20);
@@ -118,8 +120,8 @@ TEST_CASE("softao sweep on a tiny scene writes the table and plots", "[sweep][cl
   const std::string log = dir + ".log";
   const std::string command = std::string("'") + SOFTAO_CLI_PATH +
                               "' sweep builtin:cornell --camera front --size 64x48 --threads 2"
-                              " --repeat 2 --reference-samples 256 --out-dir '" + dir + "' >'" +
-                              log + "' 2>'" + log + ".err'";
+                              " --repeat 2 --reference-samples 256 --out-dir '" +
+                              dir + "' >'" + log + "' 2>'" + log + ".err'";
   const int status = std::system(command.c_str());
   INFO(read_text(log + ".err"));
   REQUIRE(WIFEXITED(status));

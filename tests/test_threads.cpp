@@ -1,6 +1,6 @@
 // Thread pool and context: every index runs exactly once, the caller's FP mode is restored.
-#include <catch2/catch.hpp>
 #include <xmmintrin.h>
+#include <catch2/catch.hpp>
 
 #include <atomic>
 #include <vector>
@@ -31,7 +31,8 @@ TEST_CASE("the pool is reused across many calls", "[threads]") {
   auto context = test::make_context(3);
   std::atomic<long> sum{0};
   for (int round = 0; round < 200; ++round) {
-    context->pool().parallel_for(64, [&](std::size_t i, int) { sum.fetch_add(static_cast<long>(i)); });
+    context->pool().parallel_for(64,
+                                 [&](std::size_t i, int) { sum.fetch_add(static_cast<long>(i)); });
   }
   REQUIRE(sum.load() == 200L * (63 * 64 / 2));
 }

@@ -20,6 +20,8 @@ std::string temp_path(const std::string& name) {
   return (std::filesystem::path(SOFTAO_TEST_TMP) / name).string();
 }
 
-bool file_exists(const std::string& path) { return std::filesystem::exists(path); }
+bool file_exists(const std::string& path) {
+  return std::filesystem::exists(path);
+}
 
 }  // namespace softao::test

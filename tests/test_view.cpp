@@ -78,7 +78,8 @@ TEST_CASE("overlay: text pixels follow the glyph bits, clipped to the image", "[
     draw_text_block(big, 4, 4, {"|"}, style);
     // '|' is column 2 lit in every row: pixels x 8..9, y 4..17.
     for (int y = 4; y < 4 + 14; ++y) {
-      for (int x = 8; x < 10; ++x) CHECK(big.pixels[(static_cast<std::size_t>(y) * big.width + x) * 3] == 255);
+      for (int x = 8; x < 10; ++x)
+        CHECK(big.pixels[(static_cast<std::size_t>(y) * big.width + x) * 3] == 255);
     }
     CHECK(big.pixels[(static_cast<std::size_t>(4) * big.width + 7) * 3] == 0);
   }
@@ -111,7 +112,8 @@ Camera test_camera() {
 }
 
 void check_close(const glm::dvec3& a, const glm::dvec3& b, double tolerance = 1e-9) {
-  INFO("(" << a.x << ", " << a.y << ", " << a.z << ") vs (" << b.x << ", " << b.y << ", " << b.z << ")");
+  INFO("(" << a.x << ", " << a.y << ", " << a.z << ") vs (" << b.x << ", " << b.y << ", " << b.z
+           << ")");
   CHECK(glm::length(a - b) <= tolerance);
 }
 
@@ -146,7 +148,8 @@ TEST_CASE("camera: orbit turns the eye around the target at a fixed distance", "
     Camera top = test_camera();
     orbit(top, 0.0, 10.0);
     CHECK(top.validate().ok());
-    const double polar = std::acos(glm::dot(glm::normalize(top.eye - top.target), glm::dvec3(0, 1, 0)));
+    const double polar =
+        std::acos(glm::dot(glm::normalize(top.eye - top.target), glm::dvec3(0, 1, 0)));
     CHECK(polar == Approx(kMinPoleAngle).margin(1e-9));
     Camera bottom = test_camera();
     orbit(bottom, 0.0, -10.0);
@@ -155,7 +158,8 @@ TEST_CASE("camera: orbit turns the eye around the target at a fixed distance", "
   }
 }
 
-TEST_CASE("camera: pan moves eye and target together, one pixel per pixel at target depth", "[view]") {
+TEST_CASE("camera: pan moves eye and target together, one pixel per pixel at target depth",
+          "[view]") {
   Camera camera = test_camera();
   const int height = 200;
   const CameraBasis before = camera_basis(camera);
@@ -334,7 +338,8 @@ TEST_CASE("C: the printed command line reproduces the view exactly", "[view]") {
   SECTION("after orbiting, zooming and changing the AO settings") {
     orbit(state.settings.camera, 0.4, -0.2);
     dolly(state.settings.camera, 0.8, 0.0);
-    REQUIRE(refit_clip_planes(loaded.scene, loaded.bounds, {}, 160, 120, state.settings.camera).ok());
+    REQUIRE(
+        refit_clip_planes(loaded.scene, loaded.bounds, {}, 160, 120, state.settings.camera).ok());
     apply_setting_action(state, Action::kRadiusUp);
     apply_setting_action(state, Action::kDirectionsDown);
     apply_setting_action(state, Action::kStepsUp);
@@ -390,7 +395,9 @@ struct Run {
   std::string err;
 };
 
-std::string quote(const std::string& text) { return shell_quote(text); }
+std::string quote(const std::string& text) {
+  return shell_quote(text);
+}
 
 std::string read_file(const std::string& path) {
   std::ifstream file(path, std::ios::binary);
@@ -446,8 +453,9 @@ TEST_CASE("view: bad flags are one-line usage errors, before any window", "[view
 #ifdef SOFTAO_VIEW_HAVE_SDL2
 TEST_CASE("view: no display is a one-line error, exit 1", "[view]") {
   const std::string shot = fresh("view_nodisplay.ppm");
-  const Run run = run_cli("env -u DISPLAY -u WAYLAND_DISPLAY SDL_VIDEODRIVER=x11",
-                          "view builtin:cornell --size 32x24 --frames 1 --screenshot " + quote(shot));
+  const Run run =
+      run_cli("env -u DISPLAY -u WAYLAND_DISPLAY SDL_VIDEODRIVER=x11",
+              "view builtin:cornell --size 32x24 --frames 1 --screenshot " + quote(shot));
   CHECK(run.exit_code == 1);
   CHECK(is_one_error_line(run.err));
   CHECK(run.err.find("window") != std::string::npos);
@@ -474,7 +482,7 @@ void check_same_as_render(const std::string& flags, const std::string& extension
   const std::string shot = fresh("view_shot_" + id + extension);
   const std::string reference = fresh("view_render_" + id + extension);
   const Run view = run_cli(xvfb_prefix(), "view " + flags + " --frames " + std::to_string(frames) +
-                                     " --screenshot " + quote(shot));
+                                              " --screenshot " + quote(shot));
   INFO("view " << flags << ": " << view.err);
   REQUIRE(view.exit_code == 0);
   const Run render = run_cli("", "render " + flags + " -o " + quote(reference));
@@ -487,13 +495,16 @@ void check_same_as_render(const std::string& flags, const std::string& extension
 }
 
 TEST_CASE("view under Xvfb: the screenshot is byte-identical to softao render", "[.xvfb]") {
-  SECTION("hbao, ppm") { check_same_as_render("builtin:cornell --size 160x120 --threads 2", ".ppm", 3); }
+  SECTION("hbao, ppm") {
+    check_same_as_render("builtin:cornell --size 160x120 --threads 2", ".ppm", 3);
+  }
   SECTION("ssao gaussian, png") {
-    check_same_as_render("builtin:spheres --size 160x120 --ao ssao --blur gaussian --threads 2", ".png", 2);
+    check_same_as_render("builtin:spheres --size 160x120 --ao ssao --blur gaussian --threads 2",
+                         ".png", 2);
   }
   SECTION("no AO, an odd size and an explicit camera") {
-    check_same_as_render(
-        "--size 97x61 --ao none --eye 3,2,4 --target 0,0.2,0 --fov 45 --threads 1", ".ppm", 1);
+    check_same_as_render("--size 97x61 --ao none --eye 3,2,4 --target 0,0.2,0 --fov 45 --threads 1",
+                         ".ppm", 1);
   }
 }
 
@@ -502,8 +513,10 @@ TEST_CASE("view under Xvfb: keys move the view and C prints flags that reproduce
   const std::string reference = fresh("view_keys_render.ppm");
   const std::string start = fresh("view_keys_start.ppm");
   // Fly right and up, orbit-free; radius up, SSAO, blur to none; then print the view.
-  const Run view = run_cli(xvfb_prefix(), "view builtin:cornell --size 160x120 --threads 2 "
-                                          "--frames 7 --keys 'de]2b.c' --screenshot " + quote(shot));
+  const Run view = run_cli(xvfb_prefix(),
+                           "view builtin:cornell --size 160x120 --threads 2 "
+                           "--frames 7 --keys 'de]2b.c' --screenshot " +
+                               quote(shot));
   INFO(view.err);
   REQUIRE(view.exit_code == 0);
   INFO("printed: " << view.out);

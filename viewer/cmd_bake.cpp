@@ -133,7 +133,8 @@ class ProgressLine {
     const auto now = std::chrono::steady_clock::now();
     if (done < total && now - last_ < std::chrono::milliseconds(tty_ ? 100 : 2000)) return;
     last_ = now;
-    const double percent = total > 0 ? 100.0 * static_cast<double>(done) / static_cast<double>(total) : 100.0;
+    const double percent =
+        total > 0 ? 100.0 * static_cast<double>(done) / static_cast<double>(total) : 100.0;
     std::fprintf(stderr, "%sbake: %3.0f%% (%llu/%llu vertices)%s", tty_ ? "\r" : "", percent,
                  static_cast<unsigned long long>(done), static_cast<unsigned long long>(total),
                  tty_ ? "" : "\n");
@@ -166,7 +167,8 @@ int run_bake(const Args& args) {
                       "libembree-dev and rebuild)");
 #else
   std::unique_ptr<Context> context;
-  if (Status s = make_context(options.render, context); !s) return report_error(kExitUsage, s.message());
+  if (Status s = make_context(options.render, context); !s)
+    return report_error(kExitUsage, s.message());
   LoadedScene loaded;
   if (Status s = load_scene(options.render.scene, loaded); !s) {
     return report_error(kExitUsage, s.message());

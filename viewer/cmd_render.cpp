@@ -1,9 +1,9 @@
 // softao render [SCENE] [options] — one view, N timed frames, the requested files and stats.
 #include <algorithm>
 #include <chrono>
-#include <memory>
 #include <cstdio>
 #include <iostream>
+#include <memory>
 
 #include "commands.hpp"
 #include "options.hpp"
@@ -145,7 +145,8 @@ int run_render(const Args& args) {
   stats.samples = options.effective_samples();
   stats.blur = settings.blur.mode;
 
-  const std::string json = options.stats_json.empty() ? std::string() : stats_to_json(stats, options);
+  const std::string json =
+      options.stats_json.empty() ? std::string() : stats_to_json(stats, options);
   if (Status s = write_outputs(options, result, json); !s) {
     return report_error(kExitFailure, s.message());
   }

@@ -92,8 +92,8 @@ std::optional<std::string> take_value(const Args& args, std::size_t& i, const Fl
   return std::nullopt;
 }
 
-std::optional<std::string> parse_int(std::string_view flag, const std::string& text, int lo,
-                                     int hi, int& out) {
+std::optional<std::string> parse_int(std::string_view flag, const std::string& text, int lo, int hi,
+                                     int& out) {
   std::size_t used = 0;
   long value = 0;
   try {
@@ -204,8 +204,9 @@ std::optional<std::string> parse(const Args& args, SweepOptions& options) {
 // ---- the settings ---------------------------------------------------------------------------
 
 std::vector<SweepSetting> make_settings(const std::vector<std::string>& modes) {
-  const std::pair<BlurMode, const char*> blurs[] = {
-      {BlurMode::kNone, "none"}, {BlurMode::kGaussian, "gaussian"}, {BlurMode::kBilateral, "bilateral"}};
+  const std::pair<BlurMode, const char*> blurs[] = {{BlurMode::kNone, "none"},
+                                                    {BlurMode::kGaussian, "gaussian"},
+                                                    {BlurMode::kBilateral, "bilateral"}};
   std::vector<SweepSetting> out;
   auto add = [&](AoMode mode, const char* name, const std::string& params, auto&& configure) {
     for (const auto& [blur, blur_name] : blurs) {
@@ -224,7 +225,10 @@ std::vector<SweepSetting> make_settings(const std::vector<std::string>& modes) {
       const std::pair<int, int> grid[] = {{2, 2}, {4, 4}, {8, 6}, {8, 8}, {16, 8}, {16, 16}};
       for (const auto& [d, s] : grid) {
         add(AoMode::kHbao, "hbao", std::to_string(d) + "x" + std::to_string(s),
-            [d, s](SweepSetting& x) { x.directions = d; x.steps = s; });
+            [d, s](SweepSetting& x) {
+              x.directions = d;
+              x.steps = s;
+            });
       }
     } else if (mode == "ssao") {
       for (int k : {8, 16, 32, 64}) {
@@ -293,7 +297,8 @@ double elapsed_ms(std::chrono::steady_clock::time_point start) {
 
 // ---- the reference ------------------------------------------------------------------------------
 
-std::uint64_t fnv1a(const void* data, std::size_t size, std::uint64_t hash = 0xCBF29CE484222325ull) {
+std::uint64_t fnv1a(const void* data, std::size_t size,
+                    std::uint64_t hash = 0xCBF29CE484222325ull) {
   const auto* bytes = static_cast<const unsigned char*>(data);
   for (std::size_t i = 0; i < size; ++i) hash = (hash ^ bytes[i]) * 0x100000001B3ull;
   return hash;
@@ -342,7 +347,8 @@ bool read_cached(const std::string& ao_path, const std::string& depth_path, int 
   }
   int w = 0, h = 0, c = 0;
   if (!read_pfm(ao_path, out.ao, w, h, c) || w != width || h != height || c != 1) return false;
-  if (!read_pfm(depth_path, out.depth, w, h, c) || w != width || h != height || c != 1) return false;
+  if (!read_pfm(depth_path, out.depth, w, h, c) || w != width || h != height || c != 1)
+    return false;
   return true;
 }
 
@@ -404,7 +410,8 @@ Status run_setting(const SweepOptions& options, Renderer& renderer, const Scene&
   if (Status s = render_timed(renderer, scene, settings, result, timings); !s) return s;
   if (timings.frame_ms > limit_ms / 2) frames.push_back(timings);
   double total_ms = frames.empty() ? 0.0 : timings.frame_ms;
-  while (static_cast<int>(frames.size()) < options.repeat && (frames.empty() || total_ms < limit_ms)) {
+  while (static_cast<int>(frames.size()) < options.repeat &&
+         (frames.empty() || total_ms < limit_ms)) {
     if (Status s = render_timed(renderer, scene, settings, result, timings); !s) return s;
     frames.push_back(timings);
     total_ms += timings.frame_ms;
@@ -486,9 +493,11 @@ int run_sweep(const Args& args) {
   }
 
   std::unique_ptr<Context> context;
-  if (Status s = make_context(options.render, context); !s) return report_error(kExitUsage, s.message());
+  if (Status s = make_context(options.render, context); !s)
+    return report_error(kExitUsage, s.message());
   LoadedScene loaded;
-  if (Status s = load_scene(options.render.scene, loaded); !s) return report_error(kExitUsage, s.message());
+  if (Status s = load_scene(options.render.scene, loaded); !s)
+    return report_error(kExitUsage, s.message());
   FrameSettings base;
   if (Status s = make_frame_settings(options.render, loaded, base); !s) {
     return report_error(kExitUsage, s.message());
@@ -497,9 +506,11 @@ int run_sweep(const Args& args) {
   Progress progress(!options.quiet);
   Renderer renderer(*context);
   std::unique_ptr<RayTracedAo> raytracer;
-  if (Status s = make_raytracer(*context, raytracer); !s) return report_error(kExitFailure, s.message());
+  if (Status s = make_raytracer(*context, raytracer); !s)
+    return report_error(kExitFailure, s.message());
   progress.show("sweep: preparing the ray tracer (BVH) ...");
-  if (Status s = raytracer->prepare(loaded.scene); !s) return report_error(kExitFailure, s.message());
+  if (Status s = raytracer->prepare(loaded.scene); !s)
+    return report_error(kExitFailure, s.message());
   renderer.set_ray_traced_ao(raytracer.get());
 
   const auto reference_start = std::chrono::steady_clock::now();
@@ -516,7 +527,8 @@ int run_sweep(const Args& args) {
     SweepRow row = settings[i].row;
     progress.show("sweep: " + std::to_string(i + 1) + "/" + std::to_string(settings.size()) + " " +
                   row.label());
-    if (Status s = run_setting(options, renderer, loaded.scene, apply(base, settings[i]), reference, row);
+    if (Status s =
+            run_setting(options, renderer, loaded.scene, apply(base, settings[i]), reference, row);
         !s) {
       progress.end_line();
       return report_error(kExitFailure, row.label() + ": " + s.message());
@@ -527,20 +539,22 @@ int run_sweep(const Args& args) {
   mark_pareto_front(rows);
 
   char subtitle[256];
-  std::snprintf(subtitle, sizeof subtitle,
-                "reference: raytrace %d spp, radius %.4g; %d threads, %s; median of up to %d frames",
-                options.reference_samples, static_cast<double>(base.ao.radius), context->threads(),
-                std::string(to_string(context->simd())).c_str(), options.repeat);
-  const PlotText text{loaded.label + " " + std::to_string(base.width) + "x" +
-                          std::to_string(base.height),
-                      subtitle};
+  std::snprintf(
+      subtitle, sizeof subtitle,
+      "reference: raytrace %d spp, radius %.4g; %d threads, %s; median of up to %d frames",
+      options.reference_samples, static_cast<double>(base.ao.radius), context->threads(),
+      std::string(to_string(context->simd())).c_str(), options.repeat);
+  const PlotText text{
+      loaded.label + " " + std::to_string(base.width) + "x" + std::to_string(base.height),
+      subtitle};
   std::vector<std::string> written;
   if (Status s = write_results(options, rows, text, written); !s) {
     return report_error(kExitFailure, s.message());
   }
 
-  std::printf("sweep: %s, %zu settings; reference %s (%s, %.1f s)\n", text.title.c_str(), rows.size(),
-              reference.path.c_str(), reference.cached ? "cached" : "rendered", reference_seconds);
+  std::printf("sweep: %s, %zu settings; reference %s (%s, %.1f s)\n", text.title.c_str(),
+              rows.size(), reference.path.c_str(), reference.cached ? "cached" : "rendered",
+              reference_seconds);
   std::printf("wrote %s, %s, %s\n", written[0].c_str(), written[1].c_str(), written[2].c_str());
   print_summary(rows);
   return kExitOk;

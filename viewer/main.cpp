@@ -27,8 +27,8 @@ struct Command {
 constexpr std::array kCommands = {
     Command{"render", "render a scene to images and timing stats", run_render, ""},
     Command{"compare", "compare AO images against a reference (error metrics)", run_compare, ""},
-    Command{"sweep", "render a parameter sweep and report quality against a reference",
-            run_sweep, ""},
+    Command{"sweep", "render a parameter sweep and report quality against a reference", run_sweep,
+            ""},
     Command{"bake", "bake the ray-traced reference AO for a scene", run_bake, ""},
 #ifdef SOFTAO_HAVE_SDL2
     Command{"view", "interactive viewer window", run_view, ""},

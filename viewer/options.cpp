@@ -50,9 +50,15 @@ struct Range {
   }
 };
 
-constexpr Range closed(double low, double high) { return {low, high, false, false}; }
-constexpr Range positive() { return {0.0, kInf, true, true}; }
-constexpr Range non_negative() { return {0.0, kInf, false, true}; }
+constexpr Range closed(double low, double high) {
+  return {low, high, false, false};
+}
+constexpr Range positive() {
+  return {0.0, kInf, true, true};
+}
+constexpr Range non_negative() {
+  return {0.0, kInf, false, true};
+}
 
 // Whole text must be a number: no spaces, no trailing garbage; NaN and infinities refused.
 bool parse_finite(std::string_view text, double& out) {
@@ -170,9 +176,9 @@ std::optional<ParseError> parse_output(std::string_view flag, std::string_view t
 }
 
 template <typename T>
-std::optional<ParseError> parse_choice(std::string_view flag, std::string_view text,
-                                       std::initializer_list<std::pair<std::string_view, T>> choices,
-                                       T& out) {
+std::optional<ParseError> parse_choice(
+    std::string_view flag, std::string_view text,
+    std::initializer_list<std::pair<std::string_view, T>> choices, T& out) {
   std::string names;
   for (const auto& [name, value] : choices) {
     if (name == text) {
@@ -189,8 +195,8 @@ using Handler = std::function<std::optional<ParseError>(std::string_view flag,
 
 struct FlagSpec {
   std::string_view name;
-  std::string_view alias;       // e.g. "-o"; empty if none
-  std::string_view metavar;     // empty: the flag takes no value
+  std::string_view alias;    // e.g. "-o"; empty if none
+  std::string_view metavar;  // empty: the flag takes no value
   std::string_view help;
   std::string_view default_text;
   Handler handle;
@@ -222,7 +228,8 @@ const std::vector<FlagSpec>& flag_table() {
          o.camera.up = p;
          return std::nullopt;
        }},
-      {"--camera", "", "NAME|INDEX", "glTF camera node (its yfov, znear, zfar unless given)", "none",
+      {"--camera", "", "NAME|INDEX", "glTF camera node (its yfov, znear, zfar unless given)",
+       "none",
        [](auto f, auto v, RenderOptions& o) -> std::optional<ParseError> {
          if (v.empty()) return fail(f, v, "is not a camera name or index");
          o.camera.scene_camera = std::string(v);
@@ -284,8 +291,7 @@ const std::vector<FlagSpec>& flag_table() {
        [](auto f, auto v, RenderOptions& o) {
          return parse_float_in(f, v, non_negative(), o.contrast);
        }},
-      {"--samples", "", "N", "SSAO kernel size (<= 256), or rays per pixel for raytrace",
-       "16 / 64",
+      {"--samples", "", "N", "SSAO kernel size (<= 256), or rays per pixel for raytrace", "16 / 64",
        [](auto f, auto v, RenderOptions& o) {
          int n = 0;
          auto e = parse_int_in(f, v, 1, kMaxSamples, n);
@@ -331,9 +337,13 @@ const std::vector<FlagSpec>& flag_table() {
                                           o.simd);
        }},
       {"--repeat", "", "N", "timed frames of the same view (one warm-up first when N > 1)", "1",
-       [](auto f, auto v, RenderOptions& o) { return parse_int_in(f, v, 1, kMaxRepeat, o.repeat); }},
+       [](auto f, auto v, RenderOptions& o) {
+         return parse_int_in(f, v, 1, kMaxRepeat, o.repeat);
+       }},
       {"--out", "-o", "FILE", "shaded image, .ppm (P6) or .png", "none",
-       [](auto f, auto v, RenderOptions& o) { return parse_output(f, v, {".ppm", ".png"}, o.out); }},
+       [](auto f, auto v, RenderOptions& o) {
+         return parse_output(f, v, {".ppm", ".png"}, o.out);
+       }},
       {"--ao-out", "", "FILE", "AO term: .pfm float or .png 8-bit", "none",
        [](auto f, auto v, RenderOptions& o) {
          return parse_output(f, v, {".pfm", ".png"}, o.ao_out);
@@ -496,7 +506,8 @@ std::optional<ParseError> parse_render_options(const std::vector<std::string>& a
 
 std::optional<ParseError> finish_render_options(const RenderOptions& options) {
   if (auto error = check_scene(options.scene)) return error;
-  if (options.camera.znear && options.camera.zfar && *options.camera.znear >= *options.camera.zfar) {
+  if (options.camera.znear && options.camera.zfar &&
+      *options.camera.znear >= *options.camera.zfar) {
     return ParseError{"--near: '" + format_number(*options.camera.znear) +
                       "' is not less than --far '" + format_number(*options.camera.zfar) + "'"};
   }
@@ -538,8 +549,10 @@ std::string render_flags_help() {
       left += ' ';
       left += spec.metavar;
     }
-    if (left.size() < 30) left.resize(30, ' ');
-    else left.append("\n").append(30, ' ');
+    if (left.size() < 30)
+      left.resize(30, ' ');
+    else
+      left.append("\n").append(30, ' ');
     text << left << spec.help;
     if (!spec.default_text.empty()) text << " [default: " << spec.default_text << "]";
     text << "\n";
@@ -549,30 +562,42 @@ std::string render_flags_help() {
 
 std::string_view to_string(AoMode mode) {
   switch (mode) {
-    case AoMode::kNone: return "none";
-    case AoMode::kSsao: return "ssao";
-    case AoMode::kHbao: return "hbao";
-    case AoMode::kUnsharp: return "unsharp";
-    case AoMode::kRaytrace: return "raytrace";
-    case AoMode::kBaked: return "baked";
+    case AoMode::kNone:
+      return "none";
+    case AoMode::kSsao:
+      return "ssao";
+    case AoMode::kHbao:
+      return "hbao";
+    case AoMode::kUnsharp:
+      return "unsharp";
+    case AoMode::kRaytrace:
+      return "raytrace";
+    case AoMode::kBaked:
+      return "baked";
   }
   return "?";
 }
 
 std::string_view to_string(BlurMode mode) {
   switch (mode) {
-    case BlurMode::kNone: return "none";
-    case BlurMode::kGaussian: return "gaussian";
-    case BlurMode::kBilateral: return "bilateral";
+    case BlurMode::kNone:
+      return "none";
+    case BlurMode::kGaussian:
+      return "gaussian";
+    case BlurMode::kBilateral:
+      return "bilateral";
   }
   return "?";
 }
 
 std::string_view to_string(SimdRequest request) {
   switch (request) {
-    case SimdRequest::kAuto: return "auto";
-    case SimdRequest::kAvx2: return "avx2";
-    case SimdRequest::kScalar: return "scalar";
+    case SimdRequest::kAuto:
+      return "auto";
+    case SimdRequest::kAvx2:
+      return "avx2";
+    case SimdRequest::kScalar:
+      return "scalar";
   }
   return "?";
 }

@@ -36,14 +36,14 @@ struct RenderOptions {
   float angle_bias = 0.5236f;
   float attenuation = 1.0f;
   float contrast = 1.0f;
-  std::optional<int> samples;         // default 16 (ssao) / 64 (raytrace)
-  float ssao_bias = 0.0f;             // extension: 0 = automatic
-  float unsharp_strength = 1.0f;      // extension
-  std::optional<BlurMode> blur;       // default bilateral, none for raytrace
+  std::optional<int> samples;     // default 16 (ssao) / 64 (raytrace)
+  float ssao_bias = 0.0f;         // extension: 0 = automatic
+  float unsharp_strength = 1.0f;  // extension
+  std::optional<BlurMode> blur;   // default bilateral, none for raytrace
   int blur_radius = 4;
-  float blur_sharpness = 100.0f;      // extension
+  float blur_sharpness = 100.0f;  // extension
 
-  int threads = 0;                    // 0 = hardware threads
+  int threads = 0;  // 0 = hardware threads
   SimdRequest simd = SimdRequest::kAuto;
   int repeat = 1;
 
@@ -53,7 +53,7 @@ struct RenderOptions {
   std::string normal_out;  // .pfm or .png
   std::string stats_json;
 
-  bool verbose = false;        // extension: a summary line on stdout
+  bool verbose = false;  // extension: a summary line on stdout
   bool help = false;
   bool list_builtins = false;
 

@@ -16,8 +16,8 @@ inline constexpr const char* kDefaultBuiltin = "default";
 
 struct LoadedScene {
   Scene scene;
-  Bounds bounds;       // world bounds of the drawn triangles
-  std::string label;   // the SCENE as given, or builtin:default
+  Bounds bounds;      // world bounds of the drawn triangles
+  std::string label;  // the SCENE as given, or builtin:default
   double load_ms = 0.0;
 };
 

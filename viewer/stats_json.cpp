@@ -33,8 +33,9 @@ class ObjectWriter {
  public:
   explicit ObjectWriter(int indent) : indent_(indent) {}
   ObjectWriter& raw(std::string_view key, const std::string& value) {
-    text_ << (first_ ? "" : ",") << "\n" << std::string(static_cast<std::size_t>(indent_), ' ')
-          << json_string(key) << ": " << value;
+    text_ << (first_ ? "" : ",") << "\n"
+          << std::string(static_cast<std::size_t>(indent_), ' ') << json_string(key) << ": "
+          << value;
     first_ = false;
     return *this;
   }
@@ -116,13 +117,27 @@ std::string json_string(std::string_view text) {
   for (const char c : text) {
     const auto byte = static_cast<unsigned char>(c);
     switch (c) {
-      case '"': out += "\\\""; break;
-      case '\\': out += "\\\\"; break;
-      case '\b': out += "\\b"; break;
-      case '\f': out += "\\f"; break;
-      case '\n': out += "\\n"; break;
-      case '\r': out += "\\r"; break;
-      case '\t': out += "\\t"; break;
+      case '"':
+        out += "\\\"";
+        break;
+      case '\\':
+        out += "\\\\";
+        break;
+      case '\b':
+        out += "\\b";
+        break;
+      case '\f':
+        out += "\\f";
+        break;
+      case '\n':
+        out += "\\n";
+        break;
+      case '\r':
+        out += "\\r";
+        break;
+      case '\t':
+        out += "\\t";
+        break;
       default:
         if (byte < 0x20 || byte == 0x7F) {
           std::array<char, 8> escape{};

@@ -12,7 +12,7 @@ namespace softao::cli {
 
 // Everything one `render` run reports.
 struct RunStats {
-  std::string scene;          // path or builtin:NAME
+  std::string scene;  // path or builtin:NAME
   int width = 0;
   int height = 0;
   int threads = 0;

@@ -18,8 +18,12 @@
 namespace softao::cli {
 namespace {
 
-int floor_int(double v) { return static_cast<int>(std::floor(v)); }
-int ceil_int(double v) { return static_cast<int>(std::ceil(v)); }
+int floor_int(double v) {
+  return static_cast<int>(std::floor(v));
+}
+int ceil_int(double v) {
+  return static_cast<int>(std::ceil(v));
+}
 
 double segment_distance(double px, double py, double x0, double y0, double x1, double y1) {
   const double dx = x1 - x0;
@@ -43,10 +47,12 @@ std::vector<FontQuad> font_quads(const std::string& text) {
   std::vector<FontQuad> out;
   out.reserve(static_cast<std::size_t>(quads));
   for (int q = 0; q < quads; ++q) {
-    const float* v = reinterpret_cast<const float*>(buffer.data() + static_cast<std::size_t>(q) * 64);
+    const float* v =
+        reinterpret_cast<const float*>(buffer.data() + static_cast<std::size_t>(q) * 64);
     // Vertices 0 and 2 are opposite corners (16 bytes = 4 floats apart).
-    out.push_back({static_cast<double>(std::min(v[0], v[8])), static_cast<double>(std::min(v[1], v[9])),
-                   static_cast<double>(std::max(v[0], v[8])), static_cast<double>(std::max(v[1], v[9]))});
+    out.push_back(
+        {static_cast<double>(std::min(v[0], v[8])), static_cast<double>(std::min(v[1], v[9])),
+         static_cast<double>(std::max(v[0], v[8])), static_cast<double>(std::max(v[1], v[9]))});
   }
   return out;
 }
@@ -107,7 +113,8 @@ void Canvas::ring(double cx, double cy, double radius, double thickness, Rgb col
   const double outer = radius + thickness;
   for (int y = floor_int(cy - outer - 1); y <= ceil_int(cy + outer + 1); ++y) {
     for (int x = floor_int(cx - outer - 1); x <= ceil_int(cx + outer + 1); ++x) {
-      const double d = std::abs(std::hypot(x + 0.5 - cx, y + 0.5 - cy) - (radius + 0.5 * thickness));
+      const double d =
+          std::abs(std::hypot(x + 0.5 - cx, y + 0.5 - cy) - (radius + 0.5 * thickness));
       blend(x, y, std::clamp(0.5 * thickness + 0.5 - d, 0.0, 1.0), colour);
     }
   }
@@ -164,6 +171,8 @@ double Canvas::text_width(const std::string& text, int scale) {
   return stb_easy_font_width(copy.data()) * static_cast<double>(scale);
 }
 
-double Canvas::text_height(int scale) { return 10.0 * scale; }
+double Canvas::text_height(int scale) {
+  return 10.0 * scale;
+}
 
 }  // namespace softao::cli

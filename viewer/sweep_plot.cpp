@@ -53,9 +53,12 @@ std::string format(const char* pattern, double value) {
   if (std::isinf(value)) return value > 0 ? "inf" : "-inf";
   char buffer[64];
   const bool significant = std::string_view(pattern) == "%.6g";
-  if (significant) std::snprintf(buffer, sizeof buffer, "%.6g", value);
-  else if (std::string_view(pattern) == "%.2f") std::snprintf(buffer, sizeof buffer, "%.2f", value);
-  else std::snprintf(buffer, sizeof buffer, "%.4f", value);
+  if (significant)
+    std::snprintf(buffer, sizeof buffer, "%.6g", value);
+  else if (std::string_view(pattern) == "%.2f")
+    std::snprintf(buffer, sizeof buffer, "%.2f", value);
+  else
+    std::snprintf(buffer, sizeof buffer, "%.4f", value);
   return buffer;
 }
 
@@ -69,11 +72,11 @@ std::string sweep_csv(const std::vector<SweepRow>& rows) {
     const ErrorMetrics& e = row.error;
     csv << row.mode << ',' << row.params << ',' << row.blur << ',' << format("%.4f", row.ao_ms)
         << ',' << format("%.4f", row.ao_pass_ms) << ',' << format("%.4f", row.blur_ms) << ','
-        << format("%.4f", row.frame_ms) << ',' << row.frames << ',' << format("%.6g", e.mae)
-        << ',' << format("%.6g", e.rmse) << ',' << format("%.6g", e.p99) << ','
+        << format("%.4f", row.frame_ms) << ',' << row.frames << ',' << format("%.6g", e.mae) << ','
+        << format("%.6g", e.rmse) << ',' << format("%.6g", e.p99) << ','
         << format("%.6g", e.max_abs) << ',' << format("%.6g", e.bias) << ','
-        << format("%.6g", e.psnr) << ',' << format("%.6g", e.ssim) << ','
-        << (row.pareto ? 1 : 0) << '\n';
+        << format("%.6g", e.psnr) << ',' << format("%.6g", e.ssim) << ',' << (row.pareto ? 1 : 0)
+        << '\n';
   }
   return csv.str();
 }
@@ -112,31 +115,38 @@ std::string hex(Rgb c) {
 std::string escape_xml(const std::string& text) {
   std::string out;
   for (char c : text) {
-    if (c == '&') out += "&amp;";
-    else if (c == '<') out += "&lt;";
-    else if (c == '>') out += "&gt;";
-    else if (c == '"') out += "&quot;";
-    else out += c;
+    if (c == '&')
+      out += "&amp;";
+    else if (c == '<')
+      out += "&lt;";
+    else if (c == '>')
+      out += "&gt;";
+    else if (c == '"')
+      out += "&quot;";
+    else
+      out += c;
   }
   return out;
 }
 
-std::string num(double v) { return format("%.2f", v); }
+std::string num(double v) {
+  return format("%.2f", v);
+}
 
 class SvgPainter final : public Painter {
  public:
   void line(double x0, double y0, double x1, double y1, Rgb colour, double width,
             bool dashed) override {
-    out_ << "<line x1=\"" << num(x0) << "\" y1=\"" << num(y0) << "\" x2=\"" << num(x1)
-         << "\" y2=\"" << num(y1) << "\" stroke=\"" << hex(colour) << "\" stroke-width=\""
-         << num(width) << "\"" << (dashed ? " stroke-dasharray=\"6 4\"" : "") << "/>\n";
+    out_ << "<line x1=\"" << num(x0) << "\" y1=\"" << num(y0) << "\" x2=\"" << num(x1) << "\" y2=\""
+         << num(y1) << "\" stroke=\"" << hex(colour) << "\" stroke-width=\"" << num(width) << "\""
+         << (dashed ? " stroke-dasharray=\"6 4\"" : "") << "/>\n";
   }
   void marker(Marker shape, double x, double y, double size, Rgb colour) override {
     const std::string fill = "fill=\"" + hex(colour) + "\" stroke=\"#ffffff\" stroke-width=\"0.8\"";
     switch (shape) {
       case Marker::kCircle:
-        out_ << "<circle cx=\"" << num(x) << "\" cy=\"" << num(y) << "\" r=\"" << num(size)
-             << "\" " << fill << "/>\n";
+        out_ << "<circle cx=\"" << num(x) << "\" cy=\"" << num(y) << "\" r=\"" << num(size) << "\" "
+             << fill << "/>\n";
         break;
       case Marker::kSquare:
         out_ << "<rect x=\"" << num(x - size) << "\" y=\"" << num(y - size) << "\" width=\""
@@ -190,8 +200,8 @@ class CanvasPainter final : public Painter {
     for (double start = 0.0; start < length; start += 10.0) {  // 6 on, 4 off
       const double end = std::min(start + 6.0, length);
       const double a = start / length, b = end / length;
-      canvas_.line(x0 + (x1 - x0) * a, y0 + (y1 - y0) * a, x0 + (x1 - x0) * b,
-                   y0 + (y1 - y0) * b, width, colour);
+      canvas_.line(x0 + (x1 - x0) * a, y0 + (y1 - y0) * a, x0 + (x1 - x0) * b, y0 + (y1 - y0) * b,
+                   width, colour);
     }
   }
   void marker(Marker shape, double x, double y, double size, Rgb colour) override {
@@ -209,9 +219,9 @@ class CanvasPainter final : public Painter {
         canvas_.polygon({x, y - 1.2 * size - 1, x + 1.1 * size + 1, y + 0.8 * size + 0.6,
                          x - 1.1 * size - 1, y + 0.8 * size + 0.6},
                         white);
-        canvas_.polygon({x, y - 1.2 * size, x + 1.1 * size, y + 0.8 * size, x - 1.1 * size,
-                         y + 0.8 * size},
-                        colour);
+        canvas_.polygon(
+            {x, y - 1.2 * size, x + 1.1 * size, y + 0.8 * size, x - 1.1 * size, y + 0.8 * size},
+            colour);
         break;
     }
   }
@@ -222,7 +232,8 @@ class CanvasPainter final : public Painter {
             bool vertical) override {
     const int scale = size >= 15.0 ? 2 : (size >= 11.0 ? 2 : 1);
     const double width = Canvas::text_width(text, scale);
-    const double shift = anchor == Anchor::kStart ? 0.0 : (anchor == Anchor::kMiddle ? width / 2 : width);
+    const double shift =
+        anchor == Anchor::kStart ? 0.0 : (anchor == Anchor::kMiddle ? width / 2 : width);
     const double half_height = 3.5 * scale;  // the font's cap height is about 7 units
     if (!vertical) {
       canvas_.text(std::round(x - shift), std::round(y - half_height), text, scale, colour);

@@ -14,7 +14,7 @@ struct SweepRow {
   std::string mode;    // hbao, ssao, unsharp, raytrace
   std::string params;  // hbao "8x6" (directions x steps), ssao "16" (kernel), raytrace "4spp", "-"
   std::string blur;    // none, gaussian, bilateral
-  double ao_ms = 0.0;       // median over the timed frames of AO + blur time
+  double ao_ms = 0.0;  // median over the timed frames of AO + blur time
   double ao_pass_ms = 0.0;  // median AO pass alone
   double blur_ms = 0.0;     // median blur alone
   double frame_ms = 0.0;    // median whole frame

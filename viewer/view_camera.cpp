@@ -34,7 +34,9 @@ CameraBasis camera_basis(const Camera& camera) {
   return basis;
 }
 
-double target_distance(const Camera& camera) { return glm::length(camera.eye - camera.target); }
+double target_distance(const Camera& camera) {
+  return glm::length(camera.eye - camera.target);
+}
 
 // In spherical terms around the target: polar angle from camera.up, azimuth about it.
 void orbit(Camera& camera, double yaw, double pitch) {
@@ -66,8 +68,7 @@ void pan(Camera& camera, double dx_pixels, double dy_pixels, int image_height) {
   const double units_per_pixel =
       2.0 * target_distance(camera) * std::tan(half_fov) / static_cast<double>(image_height);
   // Dragging right moves the scene right, so the camera moves left; likewise for down.
-  const glm::dvec3 shift =
-      (-dx_pixels * basis.right + dy_pixels * basis.up) * units_per_pixel;
+  const glm::dvec3 shift = (-dx_pixels * basis.right + dy_pixels * basis.up) * units_per_pixel;
   camera.eye += shift;
   camera.target += shift;
 }

@@ -13,7 +13,7 @@ namespace softao::view {
 struct CameraBasis {
   glm::dvec3 forward;  // eye -> target
   glm::dvec3 right;
-  glm::dvec3 up;       // the camera's own up, perpendicular to forward
+  glm::dvec3 up;  // the camera's own up, perpendicular to forward
 };
 CameraBasis camera_basis(const Camera& camera);
 

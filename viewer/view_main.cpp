@@ -31,8 +31,8 @@ using view::RgbImage;
 
 constexpr int kMaxFrames = 1000000;
 constexpr double kOrbitRadiansPerPixel = 0.008;
-constexpr double kZoomPerNotch = 0.85;      // distance factor per wheel notch towards the scene
-constexpr double kFlyStepOfDiagonal = 0.02; // one fly key press, as a share of the scene size
+constexpr double kZoomPerNotch = 0.85;       // distance factor per wheel notch towards the scene
+constexpr double kFlyStepOfDiagonal = 0.02;  // one fly key press, as a share of the scene size
 constexpr double kFlyShiftFactor = 5.0;
 
 struct ViewOptions {
@@ -43,14 +43,15 @@ struct ViewOptions {
 };
 
 void print_view_help() {
-  std::cout << "usage: softao view [SCENE] [render flags] [--frames N] [--screenshot FILE]\n\n"
-               "Opens a window and renders SCENE live with the `softao render` pipeline. Every\n"
-               "render flag sets the start state (--size is the initial window size).\n\n"
-               "view options:\n"
-               "  --frames N                render N frames (processing events), then exit\n"
-               "  --screenshot FILE         save the last frame (.ppm or .png, no overlay) on exit\n"
-               "  --keys KEYS               with --frames: press KEYS[i] before frame i (testing)\n\n"
-               "controls:\n";
+  std::cout
+      << "usage: softao view [SCENE] [render flags] [--frames N] [--screenshot FILE]\n\n"
+         "Opens a window and renders SCENE live with the `softao render` pipeline. Every\n"
+         "render flag sets the start state (--size is the initial window size).\n\n"
+         "view options:\n"
+         "  --frames N                render N frames (processing events), then exit\n"
+         "  --screenshot FILE         save the last frame (.ppm or .png, no overlay) on exit\n"
+         "  --keys KEYS               with --frames: press KEYS[i] before frame i (testing)\n\n"
+         "controls:\n";
   for (const std::string& line : view::help_lines()) std::cout << "  " << line << "\n";
   std::cout << "\nrender flags:\n"
             << render_flags_help()
@@ -65,7 +66,9 @@ std::string lower_extension(const std::string& path) {
   return extension;
 }
 
-bool is_png(const std::string& path) { return lower_extension(path) == ".png"; }
+bool is_png(const std::string& path) {
+  return lower_extension(path) == ".png";
+}
 
 std::optional<ParseError> check_screenshot(const std::string& path) {
   const std::string extension = lower_extension(path);
@@ -76,8 +79,8 @@ std::optional<ParseError> check_screenshot(const std::string& path) {
   if (folder.empty()) folder = ".";
   std::error_code error;
   if (!std::filesystem::is_directory(folder, error)) {
-    return ParseError{"--screenshot: '" + path + "' cannot be written: folder '" +
-                      folder.string() + "' does not exist"};
+    return ParseError{"--screenshot: '" + path + "' cannot be written: folder '" + folder.string() +
+                      "' does not exist"};
   }
   return std::nullopt;
 }
@@ -85,8 +88,10 @@ std::optional<ParseError> check_screenshot(const std::string& path) {
 // The render output flags have no meaning in an interactive session.
 std::optional<ParseError> refuse_render_outputs(const RenderOptions& options) {
   const std::pair<const char*, const std::string*> outputs[] = {
-      {"-o", &options.out},          {"--ao-out", &options.ao_out},
-      {"--depth-out", &options.depth_out}, {"--normal-out", &options.normal_out},
+      {"-o", &options.out},
+      {"--ao-out", &options.ao_out},
+      {"--depth-out", &options.depth_out},
+      {"--normal-out", &options.normal_out},
       {"--stats-json", &options.stats_json}};
   for (const auto& [flag, path] : outputs) {
     if (!path->empty()) {
@@ -97,8 +102,7 @@ std::optional<ParseError> refuse_render_outputs(const RenderOptions& options) {
   return std::nullopt;
 }
 
-std::optional<ParseError> parse_view_value(const Args& args, std::size_t& index,
-                                           ViewOptions& out) {
+std::optional<ParseError> parse_view_value(const Args& args, std::size_t& index, ViewOptions& out) {
   const FlagToken token = split_flag(args[index]);
   std::string value;
   if (token.value) {
@@ -110,7 +114,9 @@ std::optional<ParseError> parse_view_value(const Args& args, std::size_t& index,
   } else {
     index += 1;
     return ParseError{std::string(token.name) + ": missing value " +
-                      (token.name == "--frames" ? "N" : token.name == "--keys" ? "KEYS" : "FILE")};
+                      (token.name == "--frames" ? "N"
+                       : token.name == "--keys" ? "KEYS"
+                                                : "FILE")};
   }
   if (token.name == "--keys") {
     out.keys = value;
@@ -237,9 +243,7 @@ class Viewer {
   }
 
  private:
-  std::string title() const {
-    return "softao view - " + loaded_.label;
-  }
+  std::string title() const { return "softao view - " + loaded_.label; }
 
   // Headless use: every frame is rendered at --size, whatever the window became.
   int run_frames(int frames) {
@@ -272,8 +276,10 @@ class Viewer {
       window_->wait_events(events);  // blocks: no busy loop while nothing changes
       if (!handle_events(events, /*follow_resize=*/true)) break;
       Status st;
-      if (needs_render_) st = render_and_present();
-      else if (needs_present_) st = present();
+      if (needs_render_)
+        st = render_and_present();
+      else if (needs_present_)
+        st = present();
       if (!st) return report_error(kExitFailure, st.message());
     }
     return kExitOk;
@@ -283,13 +289,15 @@ class Viewer {
   bool handle_events(const std::vector<InputEvent>& events, bool follow_resize) {
     for (const InputEvent& event : events) {
       switch (event.type) {
-        case InputEvent::Type::kQuit: return false;
+        case InputEvent::Type::kQuit:
+          return false;
         case InputEvent::Type::kKey:
           if (!handle_key(event)) return false;
           break;
         case InputEvent::Type::kDrag:
           if (event.pan) {
-            move_camera([&](Camera& c) { view::pan(c, event.dx, event.dy, state_.settings.height); });
+            move_camera(
+                [&](Camera& c) { view::pan(c, event.dx, event.dy, state_.settings.height); });
           } else {
             move_camera([&](Camera& c) {
               view::orbit(c, -event.dx * kOrbitRadiansPerPixel, event.dy * kOrbitRadiansPerPixel);
@@ -304,7 +312,9 @@ class Viewer {
         case InputEvent::Type::kResize:
           if (follow_resize) resize(event.width, event.height);
           break;
-        case InputEvent::Type::kExposed: needs_present_ = true; break;
+        case InputEvent::Type::kExposed:
+          needs_present_ = true;
+          break;
       }
     }
     return true;
@@ -314,21 +324,37 @@ class Viewer {
     const Action action = view::action_for_key(event.key, event.ctrl);
     const double step = scene_size_ * kFlyStepOfDiagonal * (event.shift ? kFlyShiftFactor : 1.0);
     switch (action) {
-      case Action::kQuit: return false;
-      case Action::kScreenshot: screenshot_key(); return true;
+      case Action::kQuit:
+        return false;
+      case Action::kScreenshot:
+        screenshot_key();
+        return true;
       case Action::kPrintCamera:
         std::cout << view::render_command_line(state_, loaded_.label) << std::endl;
         return true;
       case Action::kResetCamera:
         move_camera([&](Camera& c) { c = state_.start_camera; }, /*refit=*/false);
         return true;
-      case Action::kFlyForward: move_camera([&](Camera& c) { view::fly(c, step, 0, 0); }); return true;
-      case Action::kFlyBack: move_camera([&](Camera& c) { view::fly(c, -step, 0, 0); }); return true;
-      case Action::kFlyLeft: move_camera([&](Camera& c) { view::fly(c, 0, -step, 0); }); return true;
-      case Action::kFlyRight: move_camera([&](Camera& c) { view::fly(c, 0, step, 0); }); return true;
-      case Action::kFlyUp: move_camera([&](Camera& c) { view::fly(c, 0, 0, step); }); return true;
-      case Action::kFlyDown: move_camera([&](Camera& c) { view::fly(c, 0, 0, -step); }); return true;
-      default: break;
+      case Action::kFlyForward:
+        move_camera([&](Camera& c) { view::fly(c, step, 0, 0); });
+        return true;
+      case Action::kFlyBack:
+        move_camera([&](Camera& c) { view::fly(c, -step, 0, 0); });
+        return true;
+      case Action::kFlyLeft:
+        move_camera([&](Camera& c) { view::fly(c, 0, -step, 0); });
+        return true;
+      case Action::kFlyRight:
+        move_camera([&](Camera& c) { view::fly(c, 0, step, 0); });
+        return true;
+      case Action::kFlyUp:
+        move_camera([&](Camera& c) { view::fly(c, 0, 0, step); });
+        return true;
+      case Action::kFlyDown:
+        move_camera([&](Camera& c) { view::fly(c, 0, 0, -step); });
+        return true;
+      default:
+        break;
     }
     const AoMode before = state_.settings.ao.mode;
     const Change change = view::apply_setting_action(state_, action);
@@ -374,7 +400,9 @@ class Viewer {
     needs_render_ = true;
   }
 
-  static bool needs_hook(AoMode mode) { return mode == AoMode::kRaytrace || mode == AoMode::kBaked; }
+  static bool needs_hook(AoMode mode) {
+    return mode == AoMode::kRaytrace || mode == AoMode::kBaked;
+  }
 
   // The RayTracedAo behind `mode` (Embree rays or the baked per-vertex AO), created and
   // prepared on first use and handed to the renderer.
@@ -383,7 +411,8 @@ class Viewer {
     std::unique_ptr<RayTracedAo>& hook = baked ? baked_ : raytracer_;
     if (!hook) {
       std::unique_ptr<RayTracedAo> created;
-      if (Status st = baked ? make_baked_ao(context_, created) : make_raytracer(context_, created); !st) {
+      if (Status st = baked ? make_baked_ao(context_, created) : make_raytracer(context_, created);
+          !st) {
         return st;
       }
       if (Status st = created->prepare(loaded_.scene); !st) {
@@ -421,10 +450,17 @@ class Viewer {
     timings_.frame_ms = std::max(timings_.frame_ms, elapsed_ms(start));
     ++frames_rendered_;
     switch (state_.display) {
-      case DisplayBuffer::kShaded: break;
-      case DisplayBuffer::kAo: gray_to_rgb(ao_to_gray8(result_.ao), display_); break;
-      case DisplayBuffer::kDepth: gray_to_rgb(depth_to_gray8(result_.gbuffer.depth), display_); break;
-      case DisplayBuffer::kNormals: display_.pixels = normals_to_rgb8(result_.gbuffer); break;
+      case DisplayBuffer::kShaded:
+        break;
+      case DisplayBuffer::kAo:
+        gray_to_rgb(ao_to_gray8(result_.ao), display_);
+        break;
+      case DisplayBuffer::kDepth:
+        gray_to_rgb(depth_to_gray8(result_.gbuffer.depth), display_);
+        break;
+      case DisplayBuffer::kNormals:
+        display_.pixels = normals_to_rgb8(result_.gbuffer);
+        break;
     }
     return {};
   }
@@ -445,8 +481,8 @@ class Viewer {
     const FrameTimings& t = timings_;
     const double total_ms = t.frame_ms + present_ms_;
     std::vector<std::string> lines = {
-        loaded_.label + "  " + std::to_string(s.width) + "x" + std::to_string(s.height) +
-            "  [" + std::string(view::to_string(state_.display)) + "]",
+        loaded_.label + "  " + std::to_string(s.width) + "x" + std::to_string(s.height) + "  [" +
+            std::string(view::to_string(state_.display)) + "]",
         "raster " + fixed(t.raster_ms, 2) + "  ao " + fixed(t.ao_ms, 2) + "  blur " +
             fixed(t.blur_ms, 2) + "  shade " + fixed(t.shade_ms, 2) + " ms",
         "frame " + fixed(t.frame_ms, 2) + " ms  present " + fixed(present_ms_, 2) + " ms  " +
@@ -456,8 +492,8 @@ class Viewer {
             "  samples " +
             std::to_string(s.ao.mode == AoMode::kRaytrace ? s.ao.raytrace_samples
                                                           : s.ao.ssao.samples),
-        "blur " + std::string(to_string(s.blur.mode)) + " " + std::to_string(s.blur.radius) +
-            "  " + std::to_string(context_.threads()) + " threads " +
+        "blur " + std::string(to_string(s.blur.mode)) + " " + std::to_string(s.blur.radius) + "  " +
+            std::to_string(context_.threads()) + " threads " +
             std::string(to_string(context_.simd())) + "  H help",
     };
     if (!state_.message.empty()) lines.push_back(state_.message);
@@ -471,15 +507,17 @@ class Viewer {
     const std::vector<std::string> stats = stats_lines();
     view::draw_text_block(image, margin, margin, stats, style);
     if (state_.show_help) {
-      const int y = margin + static_cast<int>(stats.size() + 1) * view::text_cell_height(style.scale);
+      const int y =
+          margin + static_cast<int>(stats.size() + 1) * view::text_cell_height(style.scale);
       view::draw_text_block(image, margin, y, view::help_lines(), style);
     }
   }
 
   Status save_image(const std::string& path) const {
     if (frames_rendered_ == 0) return Status::error("no frame was rendered");
-    return is_png(path) ? write_png(path, display_.pixels.data(), display_.width, display_.height, 3)
-                        : write_ppm(path, display_.pixels.data(), display_.width, display_.height);
+    return is_png(path)
+               ? write_png(path, display_.pixels.data(), display_.width, display_.height, 3)
+               : write_ppm(path, display_.pixels.data(), display_.width, display_.height);
   }
 
   void screenshot_key() {
@@ -518,7 +556,8 @@ class Viewer {
 
 int run_view(const Args& args) {
   ViewOptions options;
-  if (auto error = parse_view_options(args, options)) return report_error(kExitUsage, error->message);
+  if (auto error = parse_view_options(args, options))
+    return report_error(kExitUsage, error->message);
   if (options.render.help) {
     print_view_help();
     return kExitOk;
@@ -538,7 +577,8 @@ int run_view(const Args& args) {
     return report_error(kExitUsage, baked_unavailable_reason());
   }
   std::unique_ptr<Context> context;
-  if (Status s = make_context(options.render, context); !s) return report_error(kExitUsage, s.message());
+  if (Status s = make_context(options.render, context); !s)
+    return report_error(kExitUsage, s.message());
   LoadedScene loaded;
   if (Status s = load_scene(options.render.scene, loaded); !s) {
     return report_error(kExitUsage, s.message());

@@ -56,8 +56,12 @@ void draw_char(RgbImage& image, int x, int y, char c, const TextStyle& style) {
 
 }  // namespace
 
-int text_cell_width(int scale) { return (kGlyphWidth + 1) * scale; }
-int text_cell_height(int scale) { return (kGlyphHeight + 2) * scale; }
+int text_cell_width(int scale) {
+  return (kGlyphWidth + 1) * scale;
+}
+int text_cell_height(int scale) {
+  return (kGlyphHeight + 2) * scale;
+}
 
 int text_block_width(const std::vector<std::string>& lines, int scale) {
   std::size_t longest = 0;
@@ -74,8 +78,8 @@ void draw_text_block(RgbImage& image, int x, int y, const std::vector<std::strin
   const int margin = kMargin * scale;
   const int width = text_block_width(lines, scale);
   const int height = static_cast<int>(lines.size()) * text_cell_height(scale);
-  darken_box(image, x - margin, y - margin, x + width + margin - scale, y + height + margin - 2 * scale,
-             style.backdrop);
+  darken_box(image, x - margin, y - margin, x + width + margin - scale,
+             y + height + margin - 2 * scale, style.backdrop);
   for (std::size_t i = 0; i < lines.size(); ++i) {
     const int line_y = y + static_cast<int>(i) * text_cell_height(scale);
     if (line_y >= image.height) break;
@@ -87,6 +91,8 @@ void draw_text_block(RgbImage& image, int x, int y, const std::vector<std::strin
   }
 }
 
-int overlay_scale(int image_width) { return image_width >= 1000 ? 2 : 1; }
+int overlay_scale(int image_width) {
+  return image_width >= 1000 ? 2 : 1;
+}
 
 }  // namespace softao::view

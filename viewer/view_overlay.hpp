@@ -16,9 +16,9 @@ struct RgbImage {
 };
 
 struct TextStyle {
-  int scale = 1;                                 // each font pixel becomes scale × scale
+  int scale = 1;  // each font pixel becomes scale × scale
   std::uint8_t color[3] = {255, 255, 255};
-  float backdrop = 0.35f;                        // the box behind the text keeps this much
+  float backdrop = 0.35f;  // the box behind the text keeps this much
 };
 
 // Text cell size in pixels (a 1-pixel gap right of and below each glyph, times the scale).

@@ -21,7 +21,7 @@ struct Binding {
   int key;
   bool ctrl;
   Action action;
-  const char* keys;   // as shown in the help
+  const char* keys;  // as shown in the help
   const char* help;
 };
 
@@ -78,19 +78,26 @@ int scale_samples(int value, bool up, int high) {
 
 BlurMode next_blur(BlurMode mode) {
   switch (mode) {
-    case BlurMode::kNone: return BlurMode::kGaussian;
-    case BlurMode::kGaussian: return BlurMode::kBilateral;
-    case BlurMode::kBilateral: return BlurMode::kNone;
+    case BlurMode::kNone:
+      return BlurMode::kGaussian;
+    case BlurMode::kGaussian:
+      return BlurMode::kBilateral;
+    case BlurMode::kBilateral:
+      return BlurMode::kNone;
   }
   return BlurMode::kNone;
 }
 
 DisplayBuffer next_display(DisplayBuffer buffer) {
   switch (buffer) {
-    case DisplayBuffer::kShaded: return DisplayBuffer::kAo;
-    case DisplayBuffer::kAo: return DisplayBuffer::kDepth;
-    case DisplayBuffer::kDepth: return DisplayBuffer::kNormals;
-    case DisplayBuffer::kNormals: return DisplayBuffer::kShaded;
+    case DisplayBuffer::kShaded:
+      return DisplayBuffer::kAo;
+    case DisplayBuffer::kAo:
+      return DisplayBuffer::kDepth;
+    case DisplayBuffer::kDepth:
+      return DisplayBuffer::kNormals;
+    case DisplayBuffer::kNormals:
+      return DisplayBuffer::kShaded;
   }
   return DisplayBuffer::kShaded;
 }
@@ -140,10 +147,14 @@ Change frame_if_changed(int before, int after) {
 
 std::string_view to_string(DisplayBuffer buffer) {
   switch (buffer) {
-    case DisplayBuffer::kShaded: return "shaded";
-    case DisplayBuffer::kAo: return "ao";
-    case DisplayBuffer::kDepth: return "depth";
-    case DisplayBuffer::kNormals: return "normals";
+    case DisplayBuffer::kShaded:
+      return "shaded";
+    case DisplayBuffer::kAo:
+      return "ao";
+    case DisplayBuffer::kDepth:
+      return "depth";
+    case DisplayBuffer::kNormals:
+      return "normals";
   }
   return "?";
 }
@@ -174,15 +185,25 @@ std::vector<std::string> help_lines() {
 Change apply_setting_action(ViewState& state, Action action) {
   FrameSettings& s = state.settings;
   switch (action) {
-    case Action::kAoNone: return set_ao_mode(state, AoMode::kNone);
-    case Action::kAoSsao: return set_ao_mode(state, AoMode::kSsao);
-    case Action::kAoHbao: return set_ao_mode(state, AoMode::kHbao);
-    case Action::kAoRaytrace: return set_ao_mode(state, AoMode::kRaytrace);
-    case Action::kAoUnsharp: return set_ao_mode(state, AoMode::kUnsharp);
-    case Action::kAoBaked: return set_ao_mode(state, AoMode::kBaked);
-    case Action::kCycleBlur: s.blur.mode = next_blur(s.blur.mode); return Change::kFrame;
-    case Action::kRadiusDown: return change_radius(state, false);
-    case Action::kRadiusUp: return change_radius(state, true);
+    case Action::kAoNone:
+      return set_ao_mode(state, AoMode::kNone);
+    case Action::kAoSsao:
+      return set_ao_mode(state, AoMode::kSsao);
+    case Action::kAoHbao:
+      return set_ao_mode(state, AoMode::kHbao);
+    case Action::kAoRaytrace:
+      return set_ao_mode(state, AoMode::kRaytrace);
+    case Action::kAoUnsharp:
+      return set_ao_mode(state, AoMode::kUnsharp);
+    case Action::kAoBaked:
+      return set_ao_mode(state, AoMode::kBaked);
+    case Action::kCycleBlur:
+      s.blur.mode = next_blur(s.blur.mode);
+      return Change::kFrame;
+    case Action::kRadiusDown:
+      return change_radius(state, false);
+    case Action::kRadiusUp:
+      return change_radius(state, true);
     case Action::kDirectionsDown:
     case Action::kDirectionsUp: {
       const int before = s.ao.hbao.directions;
@@ -193,25 +214,30 @@ Change apply_setting_action(ViewState& state, Action action) {
     case Action::kStepsDown:
     case Action::kStepsUp: {
       const int before = s.ao.hbao.steps;
-      s.ao.hbao.steps =
-          step_int(before, action == Action::kStepsUp ? 1 : -1, kMinSteps, kMaxSteps);
+      s.ao.hbao.steps = step_int(before, action == Action::kStepsUp ? 1 : -1, kMinSteps, kMaxSteps);
       return frame_if_changed(before, s.ao.hbao.steps);
     }
-    case Action::kSamplesDown: return change_samples(state, false);
-    case Action::kSamplesUp: return change_samples(state, true);
+    case Action::kSamplesDown:
+      return change_samples(state, false);
+    case Action::kSamplesUp:
+      return change_samples(state, true);
     case Action::kBlurRadiusDown:
     case Action::kBlurRadiusUp: {
       const int before = s.blur.radius;
-      s.blur.radius =
-          step_int(before, action == Action::kBlurRadiusUp ? 1 : -1, 0, kMaxBlurRadius);
+      s.blur.radius = step_int(before, action == Action::kBlurRadiusUp ? 1 : -1, 0, kMaxBlurRadius);
       return frame_if_changed(before, s.blur.radius);
     }
     case Action::kCycleDisplay:
       state.display = next_display(state.display);
       return Change::kFrame;  // the new buffer may need outputs the last frame skipped
-    case Action::kToggleHelp: state.show_help = !state.show_help; return Change::kOverlay;
-    case Action::kToggleOverlay: state.show_overlay = !state.show_overlay; return Change::kOverlay;
-    default: return Change::kNothing;
+    case Action::kToggleHelp:
+      state.show_help = !state.show_help;
+      return Change::kOverlay;
+    case Action::kToggleOverlay:
+      state.show_overlay = !state.show_overlay;
+      return Change::kOverlay;
+    default:
+      return Change::kNothing;
   }
 }
 
@@ -231,8 +257,10 @@ std::string shell_quote(const std::string& word) {
   if (plain) return word;
   std::string quoted = "'";
   for (char c : word) {
-    if (c == '\'') quoted += "'\\''";
-    else quoted += c;
+    if (c == '\'')
+      quoted += "'\\''";
+    else
+      quoted += c;
   }
   return quoted + "'";
 }

@@ -18,13 +18,23 @@ std::string_view to_string(DisplayBuffer buffer);
 
 enum class Action {
   kNone,
-  kAoNone, kAoSsao, kAoHbao, kAoRaytrace, kAoUnsharp, kAoBaked,
+  kAoNone,
+  kAoSsao,
+  kAoHbao,
+  kAoRaytrace,
+  kAoUnsharp,
+  kAoBaked,
   kCycleBlur,
-  kRadiusDown, kRadiusUp,
-  kDirectionsDown, kDirectionsUp,
-  kStepsDown, kStepsUp,
-  kSamplesDown, kSamplesUp,
-  kBlurRadiusDown, kBlurRadiusUp,
+  kRadiusDown,
+  kRadiusUp,
+  kDirectionsDown,
+  kDirectionsUp,
+  kStepsDown,
+  kStepsUp,
+  kSamplesDown,
+  kSamplesUp,
+  kBlurRadiusDown,
+  kBlurRadiusUp,
   kCycleDisplay,
   kScreenshot,
   kPrintCamera,
@@ -32,7 +42,12 @@ enum class Action {
   kToggleOverlay,
   kResetCamera,
   kQuit,
-  kFlyForward, kFlyBack, kFlyLeft, kFlyRight, kFlyUp, kFlyDown,
+  kFlyForward,
+  kFlyBack,
+  kFlyLeft,
+  kFlyRight,
+  kFlyUp,
+  kFlyDown,
 };
 
 // The binding of a key: `key` is the character the key types without modifiers (SDL keycodes
@@ -43,11 +58,11 @@ Action action_for_key(int key, bool ctrl);
 std::vector<std::string> help_lines();
 
 inline constexpr int kRaytracePreviewSamples = 4;  // rays per pixel when switched to by key
-inline constexpr float kRadiusStep = 1.25f;         // [ and ] divide / multiply the radius
+inline constexpr float kRadiusStep = 1.25f;        // [ and ] divide / multiply the radius
 
 struct ViewState {
-  FrameSettings settings;          // the frame as rendered (size = window size)
-  Camera start_camera;             // R returns here
+  FrameSettings settings;  // the frame as rendered (size = window size)
+  Camera start_camera;     // R returns here
   DisplayBuffer display = DisplayBuffer::kShaded;
   bool show_help = false;
   bool show_overlay = true;
@@ -55,7 +70,7 @@ struct ViewState {
   // Rays per pixel used when the user switches to raytrace by key (the start value when the
   // viewer was started with --ao raytrace, else kRaytracePreviewSamples).
   int raytrace_key_samples = kRaytracePreviewSamples;
-  std::string message;             // the last notice for the overlay ("saved shot.png", ...)
+  std::string message;  // the last notice for the overlay ("saved shot.png", ...)
 };
 
 // What an action changed.

@@ -34,29 +34,44 @@ Status sdl_failure(const std::string& step) {
 // Keypad and arrow keys reach the same bindings as their main-keyboard twins.
 int normalise_key(SDL_Keycode key) {
   switch (key) {
-    case SDLK_KP_PLUS: return '=';
-    case SDLK_KP_MINUS: return '-';
-    case SDLK_KP_0: return '0';
-    case SDLK_KP_1: return '1';
-    case SDLK_KP_2: return '2';
-    case SDLK_KP_3: return '3';
-    case SDLK_KP_4: return '4';
-    case SDLK_KP_5: return '5';
-    case SDLK_KP_9: return '9';
-    case SDLK_UP: return 'w';
-    case SDLK_DOWN: return 's';
-    case SDLK_LEFT: return 'a';
-    case SDLK_RIGHT: return 'd';
-    case SDLK_PAGEUP: return 'e';
-    case SDLK_PAGEDOWN: return 'q';
-    default: return key >= 0 && key < 128 ? static_cast<int>(key) : 0;
+    case SDLK_KP_PLUS:
+      return '=';
+    case SDLK_KP_MINUS:
+      return '-';
+    case SDLK_KP_0:
+      return '0';
+    case SDLK_KP_1:
+      return '1';
+    case SDLK_KP_2:
+      return '2';
+    case SDLK_KP_3:
+      return '3';
+    case SDLK_KP_4:
+      return '4';
+    case SDLK_KP_5:
+      return '5';
+    case SDLK_KP_9:
+      return '9';
+    case SDLK_UP:
+      return 'w';
+    case SDLK_DOWN:
+      return 's';
+    case SDLK_LEFT:
+      return 'a';
+    case SDLK_RIGHT:
+      return 'd';
+    case SDLK_PAGEUP:
+      return 'e';
+    case SDLK_PAGEDOWN:
+      return 'q';
+    default:
+      return key >= 0 && key < 128 ? static_cast<int>(key) : 0;
   }
 }
 
 }  // namespace
 
-Status Window::open(const std::string& title, int width, int height,
-                    std::unique_ptr<Window>& out) {
+Status Window::open(const std::string& title, int width, int height, std::unique_ptr<Window>& out) {
   std::unique_ptr<Window> window(new Window());
   window->sdl_ = std::make_unique<Handles>();
   Handles& sdl = *window->sdl_;
@@ -68,7 +83,8 @@ Status Window::open(const std::string& title, int width, int height,
   if (sdl.window == nullptr) return sdl_failure("SDL_CreateWindow");
   sdl.renderer = SDL_CreateRenderer(sdl.window, -1, 0);
   // No GPU driver (a plain X server such as Xvfb): SDL's software renderer always works.
-  if (sdl.renderer == nullptr) sdl.renderer = SDL_CreateRenderer(sdl.window, -1, SDL_RENDERER_SOFTWARE);
+  if (sdl.renderer == nullptr)
+    sdl.renderer = SDL_CreateRenderer(sdl.window, -1, SDL_RENDERER_SOFTWARE);
   if (sdl.renderer == nullptr) return sdl_failure("SDL_CreateRenderer");
   out = std::move(window);
   return {};

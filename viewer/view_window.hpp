@@ -14,14 +14,14 @@ namespace softao::view {
 struct InputEvent {
   enum class Type { kKey, kDrag, kWheel, kResize, kExposed, kQuit };
   Type type = Type::kQuit;
-  int key = 0;          // kKey: the unmodified character (see action_for_key); arrows as WASD
+  int key = 0;  // kKey: the unmodified character (see action_for_key); arrows as WASD
   bool ctrl = false;
   bool shift = false;
-  double dx = 0.0;      // kDrag: motion in pixels (x right, y down)
+  double dx = 0.0;  // kDrag: motion in pixels (x right, y down)
   double dy = 0.0;
-  bool pan = false;     // kDrag: right/middle button or Shift + left; else orbit
-  double wheel = 0.0;   // kWheel: notches, positive away from the user (zoom in)
-  int width = 0;        // kResize: the new drawable size in pixels
+  bool pan = false;    // kDrag: right/middle button or Shift + left; else orbit
+  double wheel = 0.0;  // kWheel: notches, positive away from the user (zoom in)
+  int width = 0;       // kResize: the new drawable size in pixels
   int height = 0;
 };
 
@@ -29,8 +29,7 @@ class Window {
  public:
   // Opens a resizable window of width × height pixels. Fails with one line naming SDL's
   // reason (for example, no display) and leaves nothing open.
-  static Status open(const std::string& title, int width, int height,
-                     std::unique_ptr<Window>& out);
+  static Status open(const std::string& title, int width, int height, std::unique_ptr<Window>& out);
   ~Window();
   Window(const Window&) = delete;
   Window& operator=(const Window&) = delete;

@@ -25,17 +25,17 @@ struct KernelParams {
 
 namespace softao::blur_scalar {
 // Rows [y_begin, y_end) of the horizontal pass: out = blur_x(in).
-void blur_rows_x(const blur_detail::KernelParams& params, const float* in, float* out,
-                 int y_begin, int y_end);
+void blur_rows_x(const blur_detail::KernelParams& params, const float* in, float* out, int y_begin,
+                 int y_end);
 // The tile [x_begin, x_end) x [y_begin, y_end) of the vertical pass: out = blur_y(in);
 // x_begin is a multiple of 8.
-void blur_tile_y(const blur_detail::KernelParams& params, const float* in, float* out,
-                 int x_begin, int x_end, int y_begin, int y_end);
+void blur_tile_y(const blur_detail::KernelParams& params, const float* in, float* out, int x_begin,
+                 int x_end, int y_begin, int y_end);
 }  // namespace softao::blur_scalar
 
 namespace softao::blur_avx2 {
-void blur_rows_x(const blur_detail::KernelParams& params, const float* in, float* out,
-                 int y_begin, int y_end);
-void blur_tile_y(const blur_detail::KernelParams& params, const float* in, float* out,
-                 int x_begin, int x_end, int y_begin, int y_end);
+void blur_rows_x(const blur_detail::KernelParams& params, const float* in, float* out, int y_begin,
+                 int y_end);
+void blur_tile_y(const blur_detail::KernelParams& params, const float* in, float* out, int x_begin,
+                 int x_end, int y_begin, int y_end);
 }  // namespace softao::blur_avx2

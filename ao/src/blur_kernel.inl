@@ -130,16 +130,15 @@ inline void blur_group_x(const KernelParams& p, const float* in_row, const float
   for (int i = 1; i <= p.radius; ++i) {
     const f32x8 spatial = splat(p.spatial[i]);
     add_tap<kMode>(acc, c, spatial, fetch<kInterior>(in_row, x0 - i, p.width),
-                        fetch<kInterior>(depth_row, x0 - i, p.width));
+                   fetch<kInterior>(depth_row, x0 - i, p.width));
     add_tap<kMode>(acc, c, spatial, fetch<kInterior>(in_row, x0 + i, p.width),
-                        fetch<kInterior>(depth_row, x0 + i, p.width));
+                   fetch<kInterior>(depth_row, x0 + i, p.width));
   }
   store_group(out_row, x0, p.width, c, acc.sum / acc.weight_sum);
 }
 
 template <int kMode>
-void blur_rows_x_impl(const KernelParams& p, const float* in, float* out, int y_begin,
-                      int y_end) {
+void blur_rows_x_impl(const KernelParams& p, const float* in, float* out, int y_begin, int y_end) {
   const auto width = static_cast<std::size_t>(p.width);
   const int interior_begin = (p.radius + kLanes - 1) / kLanes * kLanes;
   const int interior_end = p.width - kLanes - p.radius;  // last x0 with all taps inside
@@ -177,12 +176,12 @@ inline void blur_group_y(const KernelParams& p, const float* in, float* out, int
     if (i <= up) {
       const std::size_t tap = row - static_cast<std::size_t>(i) * width;
       add_tap<kMode>(acc, c, spatial, fetch<kInterior>(in + tap, x0, p.width),
-                          fetch<kInterior>(p.depth + tap, x0, p.width));
+                     fetch<kInterior>(p.depth + tap, x0, p.width));
     }
     if (i <= down) {
       const std::size_t tap = row + static_cast<std::size_t>(i) * width;
       add_tap<kMode>(acc, c, spatial, fetch<kInterior>(in + tap, x0, p.width),
-                          fetch<kInterior>(p.depth + tap, x0, p.width));
+                     fetch<kInterior>(p.depth + tap, x0, p.width));
     }
   }
   store_group(out + row, x0, p.width, c, acc.sum / acc.weight_sum);
@@ -211,17 +210,27 @@ Mode mode_of(const KernelParams& p) {
 
 void blur_rows_x(const KernelParams& p, const float* in, float* out, int y_begin, int y_end) {
   switch (mode_of(p)) {
-    case kGaussian: blur_rows_x_impl<kGaussian>(p, in, out, y_begin, y_end); break;
-    case kBilateral: blur_rows_x_impl<kBilateral>(p, in, out, y_begin, y_end); break;
-    case kBilateralSharp: blur_rows_x_impl<kBilateralSharp>(p, in, out, y_begin, y_end); break;
+    case kGaussian:
+      blur_rows_x_impl<kGaussian>(p, in, out, y_begin, y_end);
+      break;
+    case kBilateral:
+      blur_rows_x_impl<kBilateral>(p, in, out, y_begin, y_end);
+      break;
+    case kBilateralSharp:
+      blur_rows_x_impl<kBilateralSharp>(p, in, out, y_begin, y_end);
+      break;
   }
 }
 
 void blur_tile_y(const KernelParams& p, const float* in, float* out, int x_begin, int x_end,
                  int y_begin, int y_end) {
   switch (mode_of(p)) {
-    case kGaussian: blur_tile_y_impl<kGaussian>(p, in, out, x_begin, x_end, y_begin, y_end); break;
-    case kBilateral: blur_tile_y_impl<kBilateral>(p, in, out, x_begin, x_end, y_begin, y_end); break;
+    case kGaussian:
+      blur_tile_y_impl<kGaussian>(p, in, out, x_begin, x_end, y_begin, y_end);
+      break;
+    case kBilateral:
+      blur_tile_y_impl<kBilateral>(p, in, out, x_begin, x_end, y_begin, y_end);
+      break;
     case kBilateralSharp:
       blur_tile_y_impl<kBilateralSharp>(p, in, out, x_begin, x_end, y_begin, y_end);
       break;

@@ -10,12 +10,17 @@ namespace softao {
 namespace {
 
 double elapsed_ms(std::chrono::steady_clock::time_point since) {
-  return std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - since).count();
+  return std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - since)
+      .count();
 }
 
-bool needs_normals(AoMode mode) { return mode == AoMode::kHbao || mode == AoMode::kSsao; }
+bool needs_normals(AoMode mode) {
+  return mode == AoMode::kHbao || mode == AoMode::kSsao;
+}
 
-std::string number(double v) { return std::to_string(v); }
+std::string number(double v) {
+  return std::to_string(v);
+}
 
 }  // namespace
 
@@ -32,7 +37,8 @@ Status validate(const FrameSettings& s) {
   }
   if (ao.mode == AoMode::kHbao) {
     if (ao.hbao.directions < 1 || ao.hbao.directions > 64) {
-      return Status::error("--directions: " + std::to_string(ao.hbao.directions) + " is not in [1, 64]");
+      return Status::error("--directions: " + std::to_string(ao.hbao.directions) +
+                           " is not in [1, 64]");
     }
     if (ao.hbao.steps < 1 || ao.hbao.steps > 64) {
       return Status::error("--steps: " + std::to_string(ao.hbao.steps) + " is not in [1, 64]");
@@ -41,14 +47,16 @@ Status validate(const FrameSettings& s) {
       return Status::error("--angle-bias: " + number(ao.hbao.angle_bias) + " is not in [0, pi/2)");
     }
     if (!(ao.hbao.attenuation >= 0.0f) || !std::isfinite(ao.hbao.attenuation)) {
-      return Status::error("--attenuation: " + number(ao.hbao.attenuation) + " must be finite and >= 0");
+      return Status::error("--attenuation: " + number(ao.hbao.attenuation) +
+                           " must be finite and >= 0");
     }
     if (!(ao.hbao.contrast >= 0.0f) || !std::isfinite(ao.hbao.contrast)) {
       return Status::error("--contrast: " + number(ao.hbao.contrast) + " must be finite and >= 0");
     }
   }
   if (ao.mode == AoMode::kSsao && (ao.ssao.samples < 1 || ao.ssao.samples > 256)) {
-    return Status::error("--samples: " + std::to_string(ao.ssao.samples) + " is not in [1, 256] for ssao");
+    return Status::error("--samples: " + std::to_string(ao.ssao.samples) +
+                         " is not in [1, 256] for ssao");
   }
   if (ao.mode == AoMode::kRaytrace && (ao.raytrace_samples < 1 || ao.raytrace_samples > 65536)) {
     return Status::error("--samples: " + std::to_string(ao.raytrace_samples) +
@@ -81,8 +89,8 @@ Status Renderer::render(const Scene& scene, const FrameSettings& settings, Frame
   channels.normals = needs_normals(mode) || settings.outputs.shaded || settings.outputs.normals;
   channels.materials = settings.outputs.shaded;
   auto start = std::chrono::steady_clock::now();
-  if (Status s = rasterizer_.render(scene, settings.camera, settings.width, settings.height, channels,
-                                    result.gbuffer, timings.raster);
+  if (Status s = rasterizer_.render(scene, settings.camera, settings.width, settings.height,
+                                    channels, result.gbuffer, timings.raster);
       !s) {
     return s;
   }
@@ -103,21 +111,25 @@ Status Renderer::render(const Scene& scene, const FrameSettings& settings, Frame
     case AoMode::kHbao: {
       HbaoSettings hbao = settings.ao.hbao;
       hbao.radius = settings.ao.radius;
-      if (Status s = compute_hbao(context_, result.gbuffer, result.projection, hbao, result.ao); !s) return s;
+      if (Status s = compute_hbao(context_, result.gbuffer, result.projection, hbao, result.ao); !s)
+        return s;
       have_ao = true;
       break;
     }
     case AoMode::kSsao: {
       SsaoSettings ssao = settings.ao.ssao;
       ssao.radius = settings.ao.radius;
-      if (Status s = compute_ssao(context_, result.gbuffer, result.projection, ssao, result.ao); !s) return s;
+      if (Status s = compute_ssao(context_, result.gbuffer, result.projection, ssao, result.ao); !s)
+        return s;
       have_ao = true;
       break;
     }
     case AoMode::kUnsharp: {
       UnsharpSettings unsharp = settings.ao.unsharp;
       unsharp.radius = settings.ao.radius;
-      if (Status s = compute_unsharp(context_, result.gbuffer, result.projection, unsharp, result.ao); !s) {
+      if (Status s =
+              compute_unsharp(context_, result.gbuffer, result.projection, unsharp, result.ao);
+          !s) {
         return s;
       }
       have_ao = true;
@@ -125,8 +137,9 @@ Status Renderer::render(const Scene& scene, const FrameSettings& settings, Frame
     }
     case AoMode::kRaytrace:
     case AoMode::kBaked:  // the hook interpolates Mesh::vertex_ao instead of casting AO rays
-      if (Status s = raytracer_->compute(scene, settings.camera, result.gbuffer, result.projection,
-                                         settings.ao.radius, settings.ao.raytrace_samples, result.ao);
+      if (Status s =
+              raytracer_->compute(scene, settings.camera, result.gbuffer, result.projection,
+                                  settings.ao.radius, settings.ao.raytrace_samples, result.ao);
           !s) {
         return s;
       }
@@ -138,7 +151,8 @@ Status Renderer::render(const Scene& scene, const FrameSettings& settings, Frame
 
   if (have_ao && mode != AoMode::kNone && settings.blur.mode != BlurMode::kNone) {
     start = std::chrono::steady_clock::now();
-    if (Status s = blur_ao(context_, result.gbuffer, settings.blur, result.ao, blur_scratch_); !s) return s;
+    if (Status s = blur_ao(context_, result.gbuffer, settings.blur, result.ao, blur_scratch_); !s)
+      return s;
     timings.blur_ms = elapsed_ms(start);
   }
 
@@ -147,7 +161,8 @@ Status Renderer::render(const Scene& scene, const FrameSettings& settings, Frame
     ImageView<std::uint8_t> target = shaded_target;
     if (target.data == nullptr) {
       result.rgb.resize(result.gbuffer.pixel_count() * 3);
-      target = {result.rgb.data(), settings.width, settings.height, static_cast<std::size_t>(3 * settings.width)};
+      target = {result.rgb.data(), settings.width, settings.height,
+                static_cast<std::size_t>(3 * settings.width)};
     }
     if (Status s = shade(context_, result.gbuffer, result.projection, scene,
                          have_ao ? result.ao.data() : nullptr, settings.shade, target);

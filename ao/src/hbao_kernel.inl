@@ -94,10 +94,13 @@ inline f32x8 initial_sin_horizon(const KernelParams& p, const PixelGroup& g, f32
 
 // Distance in pixels along (dir_x, dir_y) from the pixel centre to the image border: samples at
 // or beyond it are off screen, and so is every later one on the same ray.
-inline f32x8 distance_to_border(const KernelParams& p, const PixelGroup& g, f32x8 dir_x, f32x8 dir_y) {
+inline f32x8 distance_to_border(const KernelParams& p, const PixelGroup& g, f32x8 dir_x,
+                                f32x8 dir_y) {
   const f32x8 zero = splat(0.0f), huge = splat(3.0e38f);
-  const f32x8 to_x = select(dir_x > zero, splat(static_cast<float>(p.width)) - g.centre_x, zero - g.centre_x);
-  const f32x8 to_y = select(dir_y > zero, splat(static_cast<float>(p.height)) - g.centre_y, zero - g.centre_y);
+  const f32x8 to_x =
+      select(dir_x > zero, splat(static_cast<float>(p.width)) - g.centre_x, zero - g.centre_x);
+  const f32x8 to_y =
+      select(dir_y > zero, splat(static_cast<float>(p.height)) - g.centre_y, zero - g.centre_y);
   const f32x8 tx = select(dir_x == zero, huge, to_x / select(dir_x == zero, splat(1.0f), dir_x));
   const f32x8 ty = select(dir_y == zero, huge, to_y / select(dir_y == zero, splat(1.0f), dir_y));
   return min(tx, ty);
@@ -106,9 +109,9 @@ inline f32x8 distance_to_border(const KernelParams& p, const PixelGroup& g, f32x
 // The march state of one direction for all lanes.
 struct March {
   f32x8 dir_x, dir_y;
-  f32x8 border;       // distance_to_border
-  f32x8 sin_h;        // current horizon
-  f32x8 ao;           // attenuated horizon sum
+  f32x8 border;  // distance_to_border
+  f32x8 sin_h;   // current horizon
+  f32x8 ao;      // attenuated horizon sum
   m8 alive;
 };
 
@@ -125,7 +128,8 @@ inline March start_march(const KernelParams& p, const PixelGroup& g, f32x8 dir_x
 
 // One step of one direction. Eye-ray reconstruction is affine in the snapped pixel:
 // ray_x(q + 0.5) = q * ray_step_x + ray_origin_x, evaluated with one FMA (both paths).
-inline void march_step(const KernelParams& p, const PixelGroup& g, f32x8 step, f32x8 distance, March& m) {
+inline void march_step(const KernelParams& p, const PixelGroup& g, f32x8 step, f32x8 distance,
+                       March& m) {
   m.alive = m.alive & (step <= g.step_count) & (distance < m.border);
   const f32x8 sample_x = fma(m.dir_x, distance, g.centre_x);
   const f32x8 sample_y = fma(m.dir_y, distance, g.centre_y);
@@ -136,8 +140,10 @@ inline void march_step(const KernelParams& p, const PixelGroup& g, f32x8 step, f
   const f32x8 sample_depth = gather(p.depth, index, m.alive);
   // Background (0), NaN and negative depths fail this; +Inf fails the radius test below.
   const m8 occluder = m.alive & (sample_depth > splat(0.0f));
-  const f32x8 vx = fma(fma(qx, splat(p.ray_step_x), splat(p.ray_origin_x)), sample_depth, splat(0.0f) - g.px);
-  const f32x8 vy = fma(fma(qy, splat(p.ray_step_y), splat(p.ray_origin_y)), sample_depth, splat(0.0f) - g.py);
+  const f32x8 vx =
+      fma(fma(qx, splat(p.ray_step_x), splat(p.ray_origin_x)), sample_depth, splat(0.0f) - g.px);
+  const f32x8 vy =
+      fma(fma(qy, splat(p.ray_step_y), splat(p.ray_origin_y)), sample_depth, splat(0.0f) - g.py);
   const f32x8 vz = g.depth - sample_depth;  // S.z - P.z, positive towards the eye
   const f32x8 distance_squared = fma(vx, vx, fma(vy, vy, vz * vz));
   const f32x8 sin_s = vz / sqrt(max(distance_squared, splat(1e-30f)));

@@ -40,7 +40,9 @@ int main(int argc, char** argv) {
     std::fprintf(stderr, "embed: %s\n", s.message().c_str());
     return 1;
   }
-  if (softao::Status s = softao::write_ppm(out_path, pixels.data(), settings.width, settings.height); !s) {
+  if (softao::Status s =
+          softao::write_ppm(out_path, pixels.data(), settings.width, settings.height);
+      !s) {
     std::fprintf(stderr, "embed: %s\n", s.message().c_str());
     return 1;
   }

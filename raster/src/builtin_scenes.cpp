@@ -33,7 +33,8 @@ void add_box(Mesh& mesh, glm::vec3 lo, glm::vec3 hi) {
   const auto base = static_cast<std::uint32_t>(mesh.positions.size());
   // Corner c has x from bit 0, y from bit 1, z from bit 2.
   for (int c = 0; c < 8; ++c) {
-    mesh.positions.emplace_back((c & 1) ? hi.x : lo.x, (c & 2) ? hi.y : lo.y, (c & 4) ? hi.z : lo.z);
+    mesh.positions.emplace_back((c & 1) ? hi.x : lo.x, (c & 2) ? hi.y : lo.y,
+                                (c & 4) ? hi.z : lo.z);
   }
   // Each face as a counter-clockwise quad seen from outside.
   static constexpr std::uint32_t kFaces[6][4] = {
@@ -45,8 +46,8 @@ void add_box(Mesh& mesh, glm::vec3 lo, glm::vec3 hi) {
       {0, 2, 3, 1},  // -Z
   };
   for (const auto& face : kFaces) {
-    mesh.indices.insert(mesh.indices.end(), {base + face[0], base + face[1], base + face[2], base + face[0],
-                                             base + face[2], base + face[3]});
+    mesh.indices.insert(mesh.indices.end(), {base + face[0], base + face[1], base + face[2],
+                                             base + face[0], base + face[2], base + face[3]});
   }
 }
 
@@ -57,14 +58,16 @@ void add_sphere(Mesh& mesh, glm::vec3 centre, float radius, int slices, int stac
     const double theta = kPi * j / stacks;  // 0 at +Y
     for (int i = 0; i <= slices; ++i) {
       const double phi = 2.0 * kPi * i / slices;
-      const glm::dvec3 d(std::sin(theta) * std::sin(phi), std::cos(theta), std::sin(theta) * std::cos(phi));
+      const glm::dvec3 d(std::sin(theta) * std::sin(phi), std::cos(theta),
+                         std::sin(theta) * std::cos(phi));
       mesh.positions.push_back(centre + radius * glm::vec3(d));
     }
   }
   const auto row = static_cast<std::uint32_t>(slices + 1);
   for (int j = 0; j < stacks; ++j) {
     for (int i = 0; i < slices; ++i) {
-      const std::uint32_t a = base + static_cast<std::uint32_t>(j) * row + static_cast<std::uint32_t>(i);
+      const std::uint32_t a =
+          base + static_cast<std::uint32_t>(j) * row + static_cast<std::uint32_t>(i);
       const std::uint32_t b = a + row;  // one stack lower
       // Seen from outside, +phi runs to the right and the lower stack lies below: a, b, b+1 is CCW.
       if (j != 0) mesh.indices.insert(mesh.indices.end(), {a, b, a + 1});
@@ -145,7 +148,8 @@ void make_default(Scene& scene) {
 
   b.place("floor", floor_mesh(-4.0f, 4.0f, -2.0f, 3.0f, 0.0f), floor);
   Mesh back;
-  add_quad(back, {-4.0f, 0.0f, -2.0f}, {4.0f, 0.0f, -2.0f}, {4.0f, 3.0f, -2.0f}, {-4.0f, 3.0f, -2.0f});  // faces +Z
+  add_quad(back, {-4.0f, 0.0f, -2.0f}, {4.0f, 0.0f, -2.0f}, {4.0f, 3.0f, -2.0f},
+           {-4.0f, 3.0f, -2.0f});  // faces +Z
   b.place("back wall", std::move(back), wall);
 
   // A cube, a tall box leaning close to the wall, a small box stacked for a contact crease.
@@ -154,7 +158,8 @@ void make_default(Scene& scene) {
   const auto tall = b.mesh(box_mesh({-0.4f, 0.0f, -0.4f}, {0.4f, 2.2f, 0.4f}), blue);
   b.instance(tall, standing(0.2, -1.45, -10.0));
   const auto small = b.mesh(box_mesh({-0.3f, 0.0f, -0.3f}, {0.3f, 0.6f, 0.3f}), green);
-  b.instance(small, standing(-1.55, 0.4, -15.0) * glm::translate(glm::dmat4(1.0), glm::dvec3(0.0, 1.0, 0.0)));
+  b.instance(small, standing(-1.55, 0.4, -15.0) *
+                        glm::translate(glm::dmat4(1.0), glm::dvec3(0.0, 1.0, 0.0)));
   b.instance(small, standing(2.6, -1.55, 35.0));
   Mesh sphere;
   add_sphere(sphere, {1.3f, 0.8f, 0.6f}, 0.8f, 48, 24);  // resting on the floor
@@ -237,7 +242,8 @@ void make_city(Scene& scene, int n) {
   const double cell = 2.0 * half / n;
   for (int row = 0; row < n; ++row) {
     for (int column = 0; column < n; ++column) {
-      const std::uint64_t id = static_cast<std::uint64_t>(row) * static_cast<std::uint64_t>(n) + static_cast<std::uint64_t>(column);
+      const std::uint64_t id = static_cast<std::uint64_t>(row) * static_cast<std::uint64_t>(n) +
+                               static_cast<std::uint64_t>(column);
       const double footprint = cell * (0.55 + 0.3 * hash_unit(2 * id));
       const double r = hash_unit(2 * id + 1);
       const double height = cell * (0.5 + 4.0 * r * r * r);  // mostly low, a few towers
@@ -264,7 +270,8 @@ std::vector<std::pair<std::string, std::string>> builtin_scene_list() {
       {"default", "boxes and a sphere on a floor in front of a wall (what `softao render` shows)"},
       {"cornell", "a Cornell-style room open towards +Z with a tall and a short box"},
       {"spheres", "six spheres of different sizes resting on a plane"},
-      {"city:N", "N x N boxes of varied heights on a ground plane, 12 N^2 + 2 triangles (1 <= N <= 2048)"},
+      {"city:N",
+       "N x N boxes of varied heights on a ground plane, 12 N^2 + 2 triangles (1 <= N <= 2048)"},
   };
 }
 
@@ -280,9 +287,10 @@ Status make_builtin_scene(const std::string& name, Scene& out) {
     const std::string digits = name.substr(5);
     int n = 0;
     const auto [end, error] = std::from_chars(digits.data(), digits.data() + digits.size(), n);
-    if (digits.empty() || error != std::errc() || end != digits.data() + digits.size() || n < 1 || n > kMaxCitySize) {
-      return Status::error("builtin scene '" + name + "': N must be an integer in [1, " + std::to_string(kMaxCitySize) +
-                           "], got '" + digits + "'");
+    if (digits.empty() || error != std::errc() || end != digits.data() + digits.size() || n < 1 ||
+        n > kMaxCitySize) {
+      return Status::error("builtin scene '" + name + "': N must be an integer in [1, " +
+                           std::to_string(kMaxCitySize) + "], got '" + digits + "'");
     }
     try {
       make_city(out, n);

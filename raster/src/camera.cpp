@@ -43,7 +43,9 @@ const SceneCamera* find_scene_camera(const Scene& scene, const std::string& key)
 
 }  // namespace
 
-glm::dmat4 Camera::view() const { return glm::lookAt(eye, target, up); }
+glm::dmat4 Camera::view() const {
+  return glm::lookAt(eye, target, up);
+}
 
 std::string Camera::to_flags() const {
   return "--eye " + vec_flag(eye) + " --target " + vec_flag(target) + " --up " + vec_flag(up) +

@@ -6,7 +6,9 @@
 
 namespace softao {
 
-std::string_view to_string(SimdPath path) { return path == SimdPath::kAvx2 ? "avx2" : "scalar"; }
+std::string_view to_string(SimdPath path) {
+  return path == SimdPath::kAvx2 ? "avx2" : "scalar";
+}
 
 namespace {
 
@@ -44,10 +46,15 @@ Status Context::create(const ContextOptions& options, std::unique_ptr<Context>& 
   }
   SimdPath path = SimdPath::kScalar;
   switch (options.simd) {
-    case SimdRequest::kAuto: path = cpu_has_avx2() ? SimdPath::kAvx2 : SimdPath::kScalar; break;
-    case SimdRequest::kScalar: path = SimdPath::kScalar; break;
+    case SimdRequest::kAuto:
+      path = cpu_has_avx2() ? SimdPath::kAvx2 : SimdPath::kScalar;
+      break;
+    case SimdRequest::kScalar:
+      path = SimdPath::kScalar;
+      break;
     case SimdRequest::kAvx2:
-      if (!cpu_has_avx2()) return Status::error("simd: avx2 was requested but this CPU lacks AVX2/FMA");
+      if (!cpu_has_avx2())
+        return Status::error("simd: avx2 was requested but this CPU lacks AVX2/FMA");
       path = SimdPath::kAvx2;
       break;
   }

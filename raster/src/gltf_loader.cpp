@@ -43,7 +43,7 @@ namespace {
 constexpr std::uint64_t kMaxFileBytes = 1ull << 30;       // 1 GiB: .gltf, .glb and .bin alike
 constexpr std::size_t kMaxNodeDepth = 1024;               // deeper hierarchies are refused
 constexpr std::size_t kMaxZeroFilledElements = 1u << 24;  // accessors without a bufferView
-constexpr std::size_t kMaxMessageChars = 240;             // data URIs can make tinygltf's errors huge
+constexpr std::size_t kMaxMessageChars = 240;  // data URIs can make tinygltf's errors huge
 
 // ---------------------------------------------------------------------------------------------
 // Messages
@@ -77,7 +77,8 @@ std::string lower(std::string text) {
 }
 
 bool ends_with(const std::string& text, const std::string& suffix) {
-  return text.size() >= suffix.size() && text.compare(text.size() - suffix.size(), suffix.size(), suffix) == 0;
+  return text.size() >= suffix.size() &&
+         text.compare(text.size() - suffix.size(), suffix.size(), suffix) == 0;
 }
 
 // ---------------------------------------------------------------------------------------------
@@ -88,7 +89,8 @@ struct FileAccess {
   std::string refusal;   // why the last external URI was refused (tinygltf only says "not found")
 };
 
-bool read_whole_file(std::vector<unsigned char>* out, std::string* err, const std::string& path, void*) {
+bool read_whole_file(std::vector<unsigned char>* out, std::string* err, const std::string& path,
+                     void*) {
   std::ifstream file(path, std::ios::binary | std::ios::ate);
   if (!file) {
     if (err) *err += "cannot open file\n";
@@ -111,10 +113,12 @@ bool read_whole_file(std::vector<unsigned char>* out, std::string* err, const st
 // tinygltf hands us base_dir + "/" + uri (also "./" + uri, which we never allow).
 bool external_file_exists(const std::string& joined, void* user) {
   auto& access = *static_cast<FileAccess*>(user);
-  const std::string prefix = access.base_dir.empty() || access.base_dir.back() == '/' ? access.base_dir
-                                                                                       : access.base_dir + "/";
+  const std::string prefix = access.base_dir.empty() || access.base_dir.back() == '/'
+                                 ? access.base_dir
+                                 : access.base_dir + "/";
   if (access.base_dir.empty() || joined.compare(0, prefix.size(), prefix) != 0) {
-    if (access.refusal.empty()) access.refusal = "external file '" + joined + "' refused (no scene folder)";
+    if (access.refusal.empty())
+      access.refusal = "external file '" + joined + "' refused (no scene folder)";
     return false;
   }
   const std::string uri = joined.substr(prefix.size());
@@ -139,7 +143,9 @@ bool external_file_exists(const std::string& joined, void* user) {
   return true;
 }
 
-std::string expand_nothing(const std::string& path, void*) { return path; }
+std::string expand_nothing(const std::string& path, void*) {
+  return path;
+}
 
 bool write_nothing(std::string* err, const std::string&, const std::vector<unsigned char>&, void*) {
   if (err) *err += "writing is disabled\n";
@@ -147,8 +153,8 @@ bool write_nothing(std::string* err, const std::string&, const std::vector<unsig
 }
 
 // Textures are never decoded: accept every image without touching its bytes.
-bool skip_image(tinygltf::Image*, const int, std::string*, std::string*, int, int, const unsigned char*, int,
-                void*) {
+bool skip_image(tinygltf::Image*, const int, std::string*, std::string*, int, int,
+                const unsigned char*, int, void*) {
   return true;
 }
 
@@ -168,25 +174,26 @@ Status check_glb_layout(const unsigned char* data, std::size_t size) {
   if (size < 20) return Status::error("GLB too short (" + std::to_string(size) + " bytes)");
   if (!has_glb_magic(data, size)) return Status::error("not a GLB file (bad magic)");
   const std::uint32_t version = read_u32_le(data + 4);
-  if (version != 2) return Status::error("GLB version " + std::to_string(version) + " (only 2 is supported)");
+  if (version != 2)
+    return Status::error("GLB version " + std::to_string(version) + " (only 2 is supported)");
   const std::uint64_t declared = read_u32_le(data + 8);
   if (declared > size) {
-    return Status::error("GLB header length " + std::to_string(declared) + " exceeds the file size " +
-                         std::to_string(size));
+    return Status::error("GLB header length " + std::to_string(declared) +
+                         " exceeds the file size " + std::to_string(size));
   }
   const std::uint64_t json_length = read_u32_le(data + 12);
   if (read_u32_le(data + 16) != 0x4E4F534Au) return Status::error("GLB first chunk is not JSON");
   if (json_length == 0 || 20 + json_length > declared) {
-    return Status::error("GLB JSON chunk length " + std::to_string(json_length) + " exceeds the file length " +
-                         std::to_string(declared));
+    return Status::error("GLB JSON chunk length " + std::to_string(json_length) +
+                         " exceeds the file length " + std::to_string(declared));
   }
   const std::uint64_t bin_header = 20 + json_length;
   if (bin_header == declared) return Status();
   if (bin_header + 8 > declared) return Status::error("GLB truncated after the JSON chunk");
   const std::uint64_t bin_length = read_u32_le(data + bin_header);
   if (bin_header + 8 + bin_length > declared) {
-    return Status::error("GLB BIN chunk length " + std::to_string(bin_length) + " exceeds the file length " +
-                         std::to_string(declared));
+    return Status::error("GLB BIN chunk length " + std::to_string(bin_length) +
+                         " exceeds the file length " + std::to_string(declared));
   }
   return Status();
 }
@@ -194,13 +201,22 @@ Status check_glb_layout(const unsigned char* data, std::size_t size) {
 // Required extensions we honour; the material/texture ones do not change geometry, and
 // textures are never decoded, so ignoring their content is correct for this renderer.
 bool extension_supported(const std::string& name) {
-  static const std::array<const char*, 16> kSupported = {
-      "KHR_mesh_quantization",          "KHR_materials_unlit",          "KHR_materials_pbrSpecularGlossiness",
-      "KHR_materials_emissive_strength", "KHR_materials_clearcoat",      "KHR_materials_ior",
-      "KHR_materials_specular",          "KHR_materials_transmission",   "KHR_materials_volume",
-      "KHR_materials_sheen",             "KHR_materials_iridescence",    "KHR_materials_anisotropy",
-      "KHR_materials_variants",          "KHR_texture_transform",        "KHR_texture_basisu",
-      "EXT_texture_webp"};
+  static const std::array<const char*, 16> kSupported = {"KHR_mesh_quantization",
+                                                         "KHR_materials_unlit",
+                                                         "KHR_materials_pbrSpecularGlossiness",
+                                                         "KHR_materials_emissive_strength",
+                                                         "KHR_materials_clearcoat",
+                                                         "KHR_materials_ior",
+                                                         "KHR_materials_specular",
+                                                         "KHR_materials_transmission",
+                                                         "KHR_materials_volume",
+                                                         "KHR_materials_sheen",
+                                                         "KHR_materials_iridescence",
+                                                         "KHR_materials_anisotropy",
+                                                         "KHR_materials_variants",
+                                                         "KHR_texture_transform",
+                                                         "KHR_texture_basisu",
+                                                         "EXT_texture_webp"};
   return std::find(kSupported.begin(), kSupported.end(), name) != kSupported.end();
 }
 
@@ -217,12 +233,16 @@ Status check_json_depth(const char* text, std::size_t size) {
   for (std::size_t i = 0; i < size; ++i) {
     const char c = text[i];
     if (in_string) {
-      if (c == '\\') ++i;
-      else if (c == '"') in_string = false;
+      if (c == '\\')
+        ++i;
+      else if (c == '"')
+        in_string = false;
     } else if (c == '"') {
       in_string = true;
     } else if (c == '[' || c == '{') {
-      if (++depth > kMaxJsonDepth) return Status::error("JSON nested deeper than " + std::to_string(kMaxJsonDepth) + " levels");
+      if (++depth > kMaxJsonDepth)
+        return Status::error("JSON nested deeper than " + std::to_string(kMaxJsonDepth) +
+                             " levels");
     } else if ((c == ']' || c == '}') && depth > 0) {
       --depth;
     }
@@ -235,26 +255,84 @@ enum Kind : unsigned { kObject = 1, kArray = 2, kNumber = 4, kIndex = 8, kString
 // Expected kinds of the glTF members whose type matters; members not listed are not checked.
 unsigned expected_kinds(const std::string& key) {
   static const std::pair<const char*, unsigned> kTable[] = {
-      {"name", kString}, {"uri", kString}, {"type", kString}, {"mimeType", kString}, {"alphaMode", kString},
-      {"asset", kObject}, {"attributes", kObject}, {"pbrMetallicRoughness", kObject}, {"normalTexture", kObject},
-      {"occlusionTexture", kObject}, {"emissiveTexture", kObject}, {"baseColorTexture", kObject},
-      {"metallicRoughnessTexture", kObject}, {"sparse", kObject}, {"values", kObject}, {"perspective", kObject},
-      {"orthographic", kObject}, {"extensions", kObject},
-      {"primitives", kArray}, {"children", kArray}, {"nodes", kArray}, {"scenes", kArray}, {"meshes", kArray},
-      {"accessors", kArray}, {"bufferViews", kArray}, {"buffers", kArray}, {"materials", kArray}, {"matrix", kArray},
-      {"translation", kArray}, {"baseColorFactor", kArray}, {"emissiveFactor", kArray}, {"extensionsUsed", kArray},
-      {"extensionsRequired", kArray}, {"targets", kArray}, {"weights", kArray}, {"min", kArray}, {"max", kArray},
-      {"cameras", kArray}, {"images", kArray}, {"textures", kArray}, {"samplers", kArray}, {"skins", kArray},
-      {"animations", kArray}, {"joints", kArray},
-      {"scale", kNumber | kArray}, {"rotation", kNumber | kArray}, {"indices", kIndex | kObject},
-      {"strength", kNumber}, {"metallicFactor", kNumber}, {"roughnessFactor", kNumber}, {"alphaCutoff", kNumber},
-      {"yfov", kNumber}, {"znear", kNumber}, {"zfar", kNumber}, {"aspectRatio", kNumber}, {"xmag", kNumber},
+      {"name", kString},
+      {"uri", kString},
+      {"type", kString},
+      {"mimeType", kString},
+      {"alphaMode", kString},
+      {"asset", kObject},
+      {"attributes", kObject},
+      {"pbrMetallicRoughness", kObject},
+      {"normalTexture", kObject},
+      {"occlusionTexture", kObject},
+      {"emissiveTexture", kObject},
+      {"baseColorTexture", kObject},
+      {"metallicRoughnessTexture", kObject},
+      {"sparse", kObject},
+      {"values", kObject},
+      {"perspective", kObject},
+      {"orthographic", kObject},
+      {"extensions", kObject},
+      {"primitives", kArray},
+      {"children", kArray},
+      {"nodes", kArray},
+      {"scenes", kArray},
+      {"meshes", kArray},
+      {"accessors", kArray},
+      {"bufferViews", kArray},
+      {"buffers", kArray},
+      {"materials", kArray},
+      {"matrix", kArray},
+      {"translation", kArray},
+      {"baseColorFactor", kArray},
+      {"emissiveFactor", kArray},
+      {"extensionsUsed", kArray},
+      {"extensionsRequired", kArray},
+      {"targets", kArray},
+      {"weights", kArray},
+      {"min", kArray},
+      {"max", kArray},
+      {"cameras", kArray},
+      {"images", kArray},
+      {"textures", kArray},
+      {"samplers", kArray},
+      {"skins", kArray},
+      {"animations", kArray},
+      {"joints", kArray},
+      {"scale", kNumber | kArray},
+      {"rotation", kNumber | kArray},
+      {"indices", kIndex | kObject},
+      {"strength", kNumber},
+      {"metallicFactor", kNumber},
+      {"roughnessFactor", kNumber},
+      {"alphaCutoff", kNumber},
+      {"yfov", kNumber},
+      {"znear", kNumber},
+      {"zfar", kNumber},
+      {"aspectRatio", kNumber},
+      {"xmag", kNumber},
       {"ymag", kNumber},
-      {"index", kIndex}, {"texCoord", kIndex}, {"bufferView", kIndex}, {"buffer", kIndex}, {"byteOffset", kIndex},
-      {"byteLength", kIndex}, {"byteStride", kIndex}, {"count", kIndex}, {"componentType", kIndex}, {"mesh", kIndex},
-      {"camera", kIndex}, {"skin", kIndex}, {"material", kIndex}, {"mode", kIndex}, {"scene", kIndex},
-      {"source", kIndex}, {"sampler", kIndex}, {"target", kIndex | kObject}, {"POSITION", kIndex},
-      {"doubleSided", kBool}, {"normalized", kBool},
+      {"index", kIndex},
+      {"texCoord", kIndex},
+      {"bufferView", kIndex},
+      {"buffer", kIndex},
+      {"byteOffset", kIndex},
+      {"byteLength", kIndex},
+      {"byteStride", kIndex},
+      {"count", kIndex},
+      {"componentType", kIndex},
+      {"mesh", kIndex},
+      {"camera", kIndex},
+      {"skin", kIndex},
+      {"material", kIndex},
+      {"mode", kIndex},
+      {"scene", kIndex},
+      {"source", kIndex},
+      {"sampler", kIndex},
+      {"target", kIndex | kObject},
+      {"POSITION", kIndex},
+      {"doubleSided", kBool},
+      {"normalized", kBool},
   };
   for (const auto& [name, kinds] : kTable) {
     if (key == name) return kinds;
@@ -280,9 +358,10 @@ bool has_kind(const nlohmann::json& value, unsigned kinds) {
 
 std::string kind_names(unsigned kinds) {
   std::string names;
-  const std::pair<unsigned, const char*> kNames[] = {{kObject, "an object"}, {kArray, "an array"},
-                                                     {kNumber, "a number"}, {kIndex, "a non-negative integer"},
-                                                     {kString, "a string"}, {kBool, "a boolean"}};
+  const std::pair<unsigned, const char*> kNames[] = {
+      {kObject, "an object"}, {kArray, "an array"},
+      {kNumber, "a number"},  {kIndex, "a non-negative integer"},
+      {kString, "a string"},  {kBool, "a boolean"}};
   for (const auto& [kind, name] : kNames) {
     if (kinds & kind) names += (names.empty() ? "" : " or ") + std::string(name);
   }
@@ -304,16 +383,19 @@ Status check_member_types(const nlohmann::json& node, const std::string& where) 
     const std::string path = where.empty() ? key : where + "." + key;
     if (key == "extras") continue;
     const unsigned kinds = expected_kinds(key);
-    if (kinds != 0 && !has_kind(it.value(), kinds)) return Status::error("'" + path + "' must be " + kind_names(kinds));
+    if (kinds != 0 && !has_kind(it.value(), kinds))
+      return Status::error("'" + path + "' must be " + kind_names(kinds));
     if (key == "extensions") {
       for (auto ext = it.value().begin(); ext != it.value().end(); ++ext) {
-        if (!ext.value().is_object()) return Status::error("'" + path + "." + ext.key() + "' must be an object");
+        if (!ext.value().is_object())
+          return Status::error("'" + path + "." + ext.key() + "' must be an object");
       }
       continue;
     }
     if (key == "attributes") {
       for (auto attr = it.value().begin(); attr != it.value().end(); ++attr) {
-        if (!is_index(attr.value())) return Status::error("'" + path + "." + attr.key() + "' must be a non-negative integer");
+        if (!is_index(attr.value()))
+          return Status::error("'" + path + "." + attr.key() + "' must be a non-negative integer");
       }
       continue;
     }
@@ -321,7 +403,8 @@ Status check_member_types(const nlohmann::json& node, const std::string& where) 
     if (key == "children" || key == "joints" || (key == "nodes" && !where.empty())) {
       for (std::size_t i = 0; i < it.value().size(); ++i) {
         if (!is_index(it.value()[i])) {
-          return Status::error("'" + path + "[" + std::to_string(i) + "]' must be a non-negative integer");
+          return Status::error("'" + path + "[" + std::to_string(i) +
+                               "]' must be a non-negative integer");
         }
       }
       continue;
@@ -356,7 +439,8 @@ Status precheck_json(const char* text, std::size_t size) {
         unsupported += (unsupported.empty() ? "" : ", ") + entry.get<std::string>();
       }
     }
-    if (!unsupported.empty()) return Status::error("required extension(s) not supported: " + unsupported);
+    if (!unsupported.empty())
+      return Status::error("required extension(s) not supported: " + unsupported);
   }
   return check_member_types(document, "");
 }
@@ -367,25 +451,37 @@ Status precheck_json(const char* text, std::size_t size) {
 std::size_t component_size(int component_type) {
   switch (component_type) {
     case TINYGLTF_COMPONENT_TYPE_BYTE:
-    case TINYGLTF_COMPONENT_TYPE_UNSIGNED_BYTE: return 1;
+    case TINYGLTF_COMPONENT_TYPE_UNSIGNED_BYTE:
+      return 1;
     case TINYGLTF_COMPONENT_TYPE_SHORT:
-    case TINYGLTF_COMPONENT_TYPE_UNSIGNED_SHORT: return 2;
+    case TINYGLTF_COMPONENT_TYPE_UNSIGNED_SHORT:
+      return 2;
     case TINYGLTF_COMPONENT_TYPE_UNSIGNED_INT:
-    case TINYGLTF_COMPONENT_TYPE_FLOAT: return 4;
-    default: return 0;
+    case TINYGLTF_COMPONENT_TYPE_FLOAT:
+      return 4;
+    default:
+      return 0;
   }
 }
 
 std::size_t component_count(int type) {
   switch (type) {
-    case TINYGLTF_TYPE_SCALAR: return 1;
-    case TINYGLTF_TYPE_VEC2: return 2;
-    case TINYGLTF_TYPE_VEC3: return 3;
-    case TINYGLTF_TYPE_VEC4: return 4;
-    case TINYGLTF_TYPE_MAT2: return 4;
-    case TINYGLTF_TYPE_MAT3: return 9;
-    case TINYGLTF_TYPE_MAT4: return 16;
-    default: return 0;
+    case TINYGLTF_TYPE_SCALAR:
+      return 1;
+    case TINYGLTF_TYPE_VEC2:
+      return 2;
+    case TINYGLTF_TYPE_VEC3:
+      return 3;
+    case TINYGLTF_TYPE_VEC4:
+      return 4;
+    case TINYGLTF_TYPE_MAT2:
+      return 4;
+    case TINYGLTF_TYPE_MAT3:
+      return 9;
+    case TINYGLTF_TYPE_MAT4:
+      return 16;
+    default:
+      return 0;
   }
 }
 
@@ -397,8 +493,8 @@ struct ElementRange {
 };
 
 // [offset, offset + (count-1)*stride + element_bytes) must fit in `limit` bytes; no overflow.
-bool range_fits(std::uint64_t offset, std::uint64_t count, std::uint64_t stride, std::uint64_t element_bytes,
-                std::uint64_t limit) {
+bool range_fits(std::uint64_t offset, std::uint64_t count, std::uint64_t stride,
+                std::uint64_t element_bytes, std::uint64_t limit) {
   if (count == 0) return offset <= limit;
   if (offset > limit || element_bytes > limit - offset) return false;
   const std::uint64_t room = limit - offset - element_bytes;  // bytes available for the strides
@@ -413,21 +509,25 @@ class ModelReader {
     for (std::size_t i = 0; i < model_.bufferViews.size(); ++i) {
       const tinygltf::BufferView& view = model_.bufferViews[i];
       if (view.buffer < 0 || static_cast<std::size_t>(view.buffer) >= model_.buffers.size()) {
-        return Status::error("bufferView " + std::to_string(i) + " names missing buffer " + std::to_string(view.buffer));
+        return Status::error("bufferView " + std::to_string(i) + " names missing buffer " +
+                             std::to_string(view.buffer));
       }
-      const std::size_t buffer_bytes = model_.buffers[static_cast<std::size_t>(view.buffer)].data.size();
+      const std::size_t buffer_bytes =
+          model_.buffers[static_cast<std::size_t>(view.buffer)].data.size();
       if (!range_fits(view.byteOffset, 1, 0, view.byteLength, buffer_bytes)) {
-        return Status::error("bufferView " + std::to_string(i) + " (offset " + std::to_string(view.byteOffset) +
-                             ", length " + std::to_string(view.byteLength) + ") is out of range of buffer " +
-                             std::to_string(view.buffer) + " (" + std::to_string(buffer_bytes) + " bytes)");
+        return Status::error(
+            "bufferView " + std::to_string(i) + " (offset " + std::to_string(view.byteOffset) +
+            ", length " + std::to_string(view.byteLength) + ") is out of range of buffer " +
+            std::to_string(view.buffer) + " (" + std::to_string(buffer_bytes) + " bytes)");
       }
     }
     return Status();
   }
 
   // The element window of one bufferView-backed block (`what` names it in errors).
-  Status view_range(int view_index, std::size_t byte_offset, std::size_t count, std::size_t element_bytes,
-                    bool allow_stride, const std::string& what, ElementRange& out) const {
+  Status view_range(int view_index, std::size_t byte_offset, std::size_t count,
+                    std::size_t element_bytes, bool allow_stride, const std::string& what,
+                    ElementRange& out) const {
     if (view_index < 0 || static_cast<std::size_t>(view_index) >= model_.bufferViews.size()) {
       return Status::error(what + " names missing bufferView " + std::to_string(view_index));
     }
@@ -435,15 +535,17 @@ class ModelReader {
     std::size_t stride = element_bytes;
     if (allow_stride && view.byteStride != 0) {
       if (view.byteStride < element_bytes) {
-        return Status::error(what + ": byteStride " + std::to_string(view.byteStride) + " is smaller than an element (" +
-                             std::to_string(element_bytes) + " bytes)");
+        return Status::error(what + ": byteStride " + std::to_string(view.byteStride) +
+                             " is smaller than an element (" + std::to_string(element_bytes) +
+                             " bytes)");
       }
       stride = view.byteStride;
     }
     if (!range_fits(byte_offset, count, stride, element_bytes, view.byteLength)) {
-      return Status::error(what + " (offset " + std::to_string(byte_offset) + ", " + std::to_string(count) +
-                           " elements, stride " + std::to_string(stride) + ") is out of range of bufferView " +
-                           std::to_string(view_index) + " (" + std::to_string(view.byteLength) + " bytes)");
+      return Status::error(what + " (offset " + std::to_string(byte_offset) + ", " +
+                           std::to_string(count) + " elements, stride " + std::to_string(stride) +
+                           ") is out of range of bufferView " + std::to_string(view_index) + " (" +
+                           std::to_string(view.byteLength) + " bytes)");
     }
     const auto& buffer = model_.buffers[static_cast<std::size_t>(view.buffer)].data;
     out.base = buffer.data() + view.byteOffset + byte_offset;
@@ -455,7 +557,8 @@ class ModelReader {
   // Reads accessor `index` as `wanted_components` values per element, converted by `convert`
   // (component pointer, component type, normalized) -> T. Sparse substitution is applied.
   template <typename T, typename Convert>
-  Status read(int index, std::size_t wanted_components, Convert convert, std::vector<T>& out) const {
+  Status read(int index, std::size_t wanted_components, Convert convert,
+              std::vector<T>& out) const {
     const std::string what = "accessor " + std::to_string(index);
     if (index < 0 || static_cast<std::size_t>(index) >= model_.accessors.size()) {
       return Status::error("missing accessor " + std::to_string(index));
@@ -472,13 +575,14 @@ class ModelReader {
     const std::size_t element_bytes = comp_bytes * wanted_components;
     ElementRange elements;
     if (accessor.bufferView >= 0) {
-      Status status = view_range(accessor.bufferView, accessor.byteOffset, accessor.count, element_bytes, true, what,
-                                 elements);
+      Status status = view_range(accessor.bufferView, accessor.byteOffset, accessor.count,
+                                 element_bytes, true, what, elements);
       if (!status) return status;
     } else {
       // No data: all zeros unless sparse. The count is not backed by bytes, so it is capped.
       if (accessor.count > kMaxZeroFilledElements) {
-        return Status::error(what + ": count " + std::to_string(accessor.count) + " without a bufferView exceeds " +
+        return Status::error(what + ": count " + std::to_string(accessor.count) +
+                             " without a bufferView exceeds " +
                              std::to_string(kMaxZeroFilledElements));
       }
       elements.count = accessor.count;
@@ -490,53 +594,62 @@ class ModelReader {
       for (std::size_t e = 0; e < elements.count; ++e) {
         const unsigned char* element = elements.base + e * elements.stride;
         for (std::size_t c = 0; c < wanted_components; ++c) {
-          out[e * wanted_components + c] = convert(element + c * comp_bytes, accessor.componentType, accessor.normalized);
+          out[e * wanted_components + c] =
+              convert(element + c * comp_bytes, accessor.componentType, accessor.normalized);
         }
       }
     } else {
       const unsigned char zeros[8] = {};
-      for (std::size_t i = 0; i < out.size(); ++i) out[i] = convert(zeros, accessor.componentType, accessor.normalized);
+      for (std::size_t i = 0; i < out.size(); ++i)
+        out[i] = convert(zeros, accessor.componentType, accessor.normalized);
     }
-    if (accessor.sparse.isSparse) return apply_sparse(accessor, what, comp_bytes, wanted_components, convert, out);
+    if (accessor.sparse.isSparse)
+      return apply_sparse(accessor, what, comp_bytes, wanted_components, convert, out);
     return Status();
   }
 
  private:
   template <typename T, typename Convert>
-  Status apply_sparse(const tinygltf::Accessor& accessor, const std::string& what, std::size_t comp_bytes,
-                      std::size_t components, Convert convert, std::vector<T>& out) const {
+  Status apply_sparse(const tinygltf::Accessor& accessor, const std::string& what,
+                      std::size_t comp_bytes, std::size_t components, Convert convert,
+                      std::vector<T>& out) const {
     const auto& sparse = accessor.sparse;
     if (sparse.count < 0 || static_cast<std::size_t>(sparse.count) > accessor.count) {
-      return Status::error(what + ": sparse count " + std::to_string(sparse.count) + " exceeds the accessor count " +
-                           std::to_string(accessor.count));
+      return Status::error(what + ": sparse count " + std::to_string(sparse.count) +
+                           " exceeds the accessor count " + std::to_string(accessor.count));
     }
     const std::size_t count = static_cast<std::size_t>(sparse.count);
     const std::size_t index_bytes = component_size(sparse.indices.componentType);
     if (sparse.indices.componentType != TINYGLTF_COMPONENT_TYPE_UNSIGNED_BYTE &&
         sparse.indices.componentType != TINYGLTF_COMPONENT_TYPE_UNSIGNED_SHORT &&
         sparse.indices.componentType != TINYGLTF_COMPONENT_TYPE_UNSIGNED_INT) {
-      return Status::error(what + ": bad sparse index component type " + std::to_string(sparse.indices.componentType));
+      return Status::error(what + ": bad sparse index component type " +
+                           std::to_string(sparse.indices.componentType));
     }
     if (sparse.indices.byteOffset < 0 || sparse.values.byteOffset < 0) {
       return Status::error(what + ": negative sparse byteOffset");
     }
     ElementRange indices;
     ElementRange values;
-    Status status = view_range(sparse.indices.bufferView, static_cast<std::size_t>(sparse.indices.byteOffset), count,
-                               index_bytes, false, what + " sparse indices", indices);
+    Status status =
+        view_range(sparse.indices.bufferView, static_cast<std::size_t>(sparse.indices.byteOffset),
+                   count, index_bytes, false, what + " sparse indices", indices);
     if (!status) return status;
-    status = view_range(sparse.values.bufferView, static_cast<std::size_t>(sparse.values.byteOffset), count,
-                        comp_bytes * components, false, what + " sparse values", values);
+    status =
+        view_range(sparse.values.bufferView, static_cast<std::size_t>(sparse.values.byteOffset),
+                   count, comp_bytes * components, false, what + " sparse values", values);
     if (!status) return status;
     for (std::size_t s = 0; s < count; ++s) {
-      const std::uint32_t target = read_index(indices.base + s * indices.stride, sparse.indices.componentType);
+      const std::uint32_t target =
+          read_index(indices.base + s * indices.stride, sparse.indices.componentType);
       if (target >= accessor.count) {
         return Status::error(what + ": sparse index " + std::to_string(target) + " >= count " +
                              std::to_string(accessor.count));
       }
       const unsigned char* value = values.base + s * values.stride;
       for (std::size_t c = 0; c < components; ++c) {
-        out[target * components + c] = convert(value + c * comp_bytes, accessor.componentType, accessor.normalized);
+        out[target * components + c] =
+            convert(value + c * comp_bytes, accessor.componentType, accessor.normalized);
       }
     }
     return Status();
@@ -545,7 +658,8 @@ class ModelReader {
  public:
   static std::uint32_t read_index(const unsigned char* p, int component_type) {
     switch (component_type) {
-      case TINYGLTF_COMPONENT_TYPE_UNSIGNED_BYTE: return p[0];
+      case TINYGLTF_COMPONENT_TYPE_UNSIGNED_BYTE:
+        return p[0];
       case TINYGLTF_COMPONENT_TYPE_UNSIGNED_SHORT: {
         std::uint16_t v;
         std::memcpy(&v, p, 2);
@@ -587,7 +701,8 @@ float position_component(const unsigned char* p, int component_type, bool normal
       std::memcpy(&v, p, 2);
       return normalized ? static_cast<float>(v) / 65535.0f : static_cast<float>(v);
     }
-    default: return 0.0f;  // rejected before reading
+    default:
+      return 0.0f;  // rejected before reading
   }
 }
 
@@ -616,7 +731,8 @@ bool all_finite(const glm::dmat4& m) {
 
 class SceneBuilder {
  public:
-  SceneBuilder(const tinygltf::Model& model, Scene& scene) : model_(model), reader_(model), scene_(scene) {}
+  SceneBuilder(const tinygltf::Model& model, Scene& scene)
+      : model_(model), reader_(model), scene_(scene) {}
 
   Status build() {
     Status status = check_extensions();
@@ -639,7 +755,10 @@ class SceneBuilder {
     // lies on (or below) a cycle: refused like any cyclic graph, not silently left out.
     if (model_.scenes.empty()) {
       for (std::size_t n = 0; n < model_.nodes.size(); ++n) {
-        if (!visited_[n]) return Status::error("cyclic node graph at " + node_label(static_cast<int>(n), model_.nodes[n]) + " (no root reaches it)");
+        if (!visited_[n])
+          return Status::error("cyclic node graph at " +
+                               node_label(static_cast<int>(n), model_.nodes[n]) +
+                               " (no root reaches it)");
       }
     }
     if (scene_.materials.empty()) default_material();
@@ -652,7 +771,8 @@ class SceneBuilder {
     for (const std::string& name : model_.extensionsRequired) {
       if (!extension_supported(name)) unsupported += (unsupported.empty() ? "" : ", ") + name;
     }
-    if (!unsupported.empty()) return Status::error("required extension(s) not supported: " + unsupported);
+    if (!unsupported.empty())
+      return Status::error("required extension(s) not supported: " + unsupported);
     return Status();
   }
 
@@ -661,9 +781,11 @@ class SceneBuilder {
       Material material;
       material.name = source.name;
       const auto& factor = source.pbrMetallicRoughness.baseColorFactor;
-      if (factor.size() == 4 && std::all_of(factor.begin(), factor.end(), [](double v) { return std::isfinite(v); })) {
-        material.base_color = glm::vec4(static_cast<float>(factor[0]), static_cast<float>(factor[1]),
-                                        static_cast<float>(factor[2]), static_cast<float>(factor[3]));
+      if (factor.size() == 4 &&
+          std::all_of(factor.begin(), factor.end(), [](double v) { return std::isfinite(v); })) {
+        material.base_color =
+            glm::vec4(static_cast<float>(factor[0]), static_cast<float>(factor[1]),
+                      static_cast<float>(factor[2]), static_cast<float>(factor[3]));
       }
       material.double_sided = source.doubleSided;
       scene_.materials.push_back(material);
@@ -695,7 +817,8 @@ class SceneBuilder {
     std::vector<char> is_child(model_.nodes.size(), 0);
     for (const tinygltf::Node& node : model_.nodes) {
       for (int child : node.children) {
-        if (child >= 0 && static_cast<std::size_t>(child) < is_child.size()) is_child[static_cast<std::size_t>(child)] = 1;
+        if (child >= 0 && static_cast<std::size_t>(child) < is_child.size())
+          is_child[static_cast<std::size_t>(child)] = 1;
       }
     }
     for (std::size_t n = 0; n < model_.nodes.size(); ++n) {
@@ -706,19 +829,25 @@ class SceneBuilder {
 
   static Status local_matrix(const tinygltf::Node& node, const std::string& what, glm::dmat4& out) {
     if (!node.matrix.empty()) {
-      if (node.matrix.size() != 16) return Status::error(what + ": matrix has " + std::to_string(node.matrix.size()) + " values");
+      if (node.matrix.size() != 16)
+        return Status::error(what + ": matrix has " + std::to_string(node.matrix.size()) +
+                             " values");
       out = glm::make_mat4(node.matrix.data());  // column-major, as glTF stores it
     } else {
       glm::dmat4 translation(1.0), rotation(1.0), scale(1.0);
       if (!node.translation.empty()) {
-        if (node.translation.size() != 3) return Status::error(what + ": translation needs 3 values");
-        translation[3] = glm::dvec4(node.translation[0], node.translation[1], node.translation[2], 1.0);
+        if (node.translation.size() != 3)
+          return Status::error(what + ": translation needs 3 values");
+        translation[3] =
+            glm::dvec4(node.translation[0], node.translation[1], node.translation[2], 1.0);
       }
       if (!node.rotation.empty()) {
         if (node.rotation.size() != 4) return Status::error(what + ": rotation needs 4 values");
-        glm::dquat q(node.rotation[3], node.rotation[0], node.rotation[1], node.rotation[2]);  // w, x, y, z
+        glm::dquat q(node.rotation[3], node.rotation[0], node.rotation[1],
+                     node.rotation[2]);  // w, x, y, z
         const double length = glm::length(q);
-        if (!(length > 0.0) || !std::isfinite(length)) return Status::error(what + ": rotation quaternion is zero or non-finite");
+        if (!(length > 0.0) || !std::isfinite(length))
+          return Status::error(what + ": rotation quaternion is zero or non-finite");
         rotation = glm::mat4_cast(q / length);
       }
       if (!node.scale.empty()) {
@@ -748,7 +877,9 @@ class SceneBuilder {
     // A node reached twice without a cycle has two parents (not a tree); refusing it keeps the
     // walk linear in the node count instead of exponential on hostile DAGs.
     if (visited_[n]) return Status::error(what + " is reached twice (more than one parent)");
-    if (depth >= kMaxNodeDepth) return Status::error("node hierarchy deeper than " + std::to_string(kMaxNodeDepth) + " at " + what);
+    if (depth >= kMaxNodeDepth)
+      return Status::error("node hierarchy deeper than " + std::to_string(kMaxNodeDepth) + " at " +
+                           what);
     on_path_[n] = 1;
     visited_[n] = 1;
 
@@ -786,8 +917,10 @@ class SceneBuilder {
     camera.yfov = source.perspective.yfov;
     camera.znear = source.perspective.znear;
     camera.zfar = source.perspective.zfar;
-    if (!std::isfinite(camera.yfov) || !std::isfinite(camera.znear) || !std::isfinite(camera.zfar)) {
-      return Status::error(what + ": camera " + std::to_string(node.camera) + " has non-finite parameters");
+    if (!std::isfinite(camera.yfov) || !std::isfinite(camera.znear) ||
+        !std::isfinite(camera.zfar)) {
+      return Status::error(what + ": camera " + std::to_string(node.camera) +
+                           " has non-finite parameters");
     }
     scene_.cameras.push_back(camera);
     return Status();
@@ -803,39 +936,45 @@ class SceneBuilder {
       if (!status) return status;
       mesh_converted_[m] = 1;
     }
-    for (std::uint32_t mesh : mesh_primitives_[m]) scene_.instances.push_back(Instance{mesh, world});
+    for (std::uint32_t mesh : mesh_primitives_[m])
+      scene_.instances.push_back(Instance{mesh, world});
     return Status();
   }
 
   Status convert_mesh(std::size_t m) {
     const tinygltf::Mesh& source = model_.meshes[m];
     for (std::size_t p = 0; p < source.primitives.size(); ++p) {
-      const std::string what = "mesh " + std::to_string(m) + (source.name.empty() ? "" : " '" + source.name + "'") +
+      const std::string what = "mesh " + std::to_string(m) +
+                               (source.name.empty() ? "" : " '" + source.name + "'") +
                                " primitive " + std::to_string(p);
       Mesh mesh;
       bool drawn = false;
       Status status = convert_primitive(source.primitives[p], m, what, mesh, drawn);
       if (!status) return status;
       if (!drawn) continue;
-      mesh.name = source.primitives.size() == 1 ? source.name : source.name + "#" + std::to_string(p);
+      mesh.name =
+          source.primitives.size() == 1 ? source.name : source.name + "#" + std::to_string(p);
       mesh_primitives_[m].push_back(static_cast<std::uint32_t>(scene_.meshes.size()));
       scene_.meshes.push_back(std::move(mesh));
     }
     return Status();
   }
 
-  Status convert_primitive(const tinygltf::Primitive& primitive, std::size_t mesh_index, const std::string& what,
-                           Mesh& mesh, bool& drawn) {
+  Status convert_primitive(const tinygltf::Primitive& primitive, std::size_t mesh_index,
+                           const std::string& what, Mesh& mesh, bool& drawn) {
     drawn = false;
     switch (primitive.mode) {
       case TINYGLTF_MODE_POINTS:
       case TINYGLTF_MODE_LINE:
       case TINYGLTF_MODE_LINE_LOOP:
-      case TINYGLTF_MODE_LINE_STRIP: return Status();  // not surfaces: ignored
+      case TINYGLTF_MODE_LINE_STRIP:
+        return Status();  // not surfaces: ignored
       case TINYGLTF_MODE_TRIANGLES:
       case TINYGLTF_MODE_TRIANGLE_STRIP:
-      case TINYGLTF_MODE_TRIANGLE_FAN: break;
-      default: return Status::error(what + ": bad primitive mode " + std::to_string(primitive.mode));
+      case TINYGLTF_MODE_TRIANGLE_FAN:
+        break;
+      default:
+        return Status::error(what + ": bad primitive mode " + std::to_string(primitive.mode));
     }
     const auto position = primitive.attributes.find("POSITION");
     if (position == primitive.attributes.end()) return Status();  // nothing to draw
@@ -863,7 +1002,8 @@ class SceneBuilder {
 
     if (primitive.material >= 0) {
       if (static_cast<std::size_t>(primitive.material) >= model_.materials.size()) {
-        return Status::error(what + " names missing material " + std::to_string(primitive.material));
+        return Status::error(what + " names missing material " +
+                             std::to_string(primitive.material));
       }
       mesh.material = static_cast<std::uint32_t>(primitive.material);
     } else {
@@ -876,7 +1016,8 @@ class SceneBuilder {
   Status read_positions(int accessor_index, std::size_t mesh_index, const std::string& what,
                         std::vector<glm::vec3>& positions) const {
     if (accessor_index < 0 || static_cast<std::size_t>(accessor_index) >= model_.accessors.size()) {
-      return Status::error(what + ": POSITION names missing accessor " + std::to_string(accessor_index));
+      return Status::error(what + ": POSITION names missing accessor " +
+                           std::to_string(accessor_index));
     }
     const tinygltf::Accessor& accessor = model_.accessors[static_cast<std::size_t>(accessor_index)];
     if (accessor.componentType != TINYGLTF_COMPONENT_TYPE_FLOAT) {
@@ -885,9 +1026,10 @@ class SceneBuilder {
                              accessor.componentType == TINYGLTF_COMPONENT_TYPE_SHORT ||
                              accessor.componentType == TINYGLTF_COMPONENT_TYPE_UNSIGNED_SHORT;
       if (!quantized || !uses_extension(model_, "KHR_mesh_quantization")) {
-        return Status::error(what + ": POSITION accessor " + std::to_string(accessor_index) +
-                             " has component type " + std::to_string(accessor.componentType) +
-                             (quantized ? " (needs KHR_mesh_quantization)" : " (bad component type)"));
+        return Status::error(
+            what + ": POSITION accessor " + std::to_string(accessor_index) +
+            " has component type " + std::to_string(accessor.componentType) +
+            (quantized ? " (needs KHR_mesh_quantization)" : " (bad component type)"));
       }
     }
     std::vector<float> values;
@@ -895,8 +1037,8 @@ class SceneBuilder {
     if (!status) return Status::error(what + ": POSITION " + status.message());
     for (float v : values) {
       if (!std::isfinite(v)) {
-        return Status::error("non-finite position in accessor " + std::to_string(accessor_index) + " of mesh " +
-                             std::to_string(mesh_index));
+        return Status::error("non-finite position in accessor " + std::to_string(accessor_index) +
+                             " of mesh " + std::to_string(mesh_index));
       }
     }
     positions.resize(values.size() / 3);
@@ -907,7 +1049,8 @@ class SceneBuilder {
   // Baked AO for --ao baked (softao bake writes both): the scalar attribute `_AO`, else the red
   // channel of COLOR_0; float or normalized unsigned byte/short, one value per vertex, clamped to
   // [0, 1]. A bad `_AO` is an error; a COLOR_0 that does not fit is ordinary colour data, ignored.
-  Status read_vertex_ao(const tinygltf::Primitive& primitive, const std::string& what, Mesh& mesh) const {
+  Status read_vertex_ao(const tinygltf::Primitive& primitive, const std::string& what,
+                        Mesh& mesh) const {
     const auto named = primitive.attributes.find("_AO");
     const bool from_named = named != primitive.attributes.end();
     const auto colour = primitive.attributes.find("COLOR_0");
@@ -923,11 +1066,15 @@ class SceneBuilder {
     }
     const tinygltf::Accessor& accessor = model_.accessors[static_cast<std::size_t>(accessor_index)];
     const std::size_t components = from_named ? 1 : component_count(accessor.type);
-    const bool usable_type = accessor.componentType == TINYGLTF_COMPONENT_TYPE_FLOAT ||
-                             (accessor.normalized && (accessor.componentType == TINYGLTF_COMPONENT_TYPE_UNSIGNED_BYTE ||
-                                                      accessor.componentType == TINYGLTF_COMPONENT_TYPE_UNSIGNED_SHORT));
-    if (!usable_type) return fail("accessor " + std::to_string(accessor_index) + " is not float or normalized unsigned");
-    if (components != 1 && components != 3 && components != 4) return fail("has an unusable accessor type");
+    const bool usable_type =
+        accessor.componentType == TINYGLTF_COMPONENT_TYPE_FLOAT ||
+        (accessor.normalized && (accessor.componentType == TINYGLTF_COMPONENT_TYPE_UNSIGNED_BYTE ||
+                                 accessor.componentType == TINYGLTF_COMPONENT_TYPE_UNSIGNED_SHORT));
+    if (!usable_type)
+      return fail("accessor " + std::to_string(accessor_index) +
+                  " is not float or normalized unsigned");
+    if (components != 1 && components != 3 && components != 4)
+      return fail("has an unusable accessor type");
     std::vector<float> values;
     Status status = reader_.read(accessor_index, components, position_component, values);
     if (!status) return fail(status.message());
@@ -944,15 +1091,18 @@ class SceneBuilder {
     return Status();
   }
 
-  Status read_indices(int accessor_index, const std::string& what, std::vector<std::uint32_t>& indices) const {
+  Status read_indices(int accessor_index, const std::string& what,
+                      std::vector<std::uint32_t>& indices) const {
     if (static_cast<std::size_t>(accessor_index) >= model_.accessors.size()) {
-      return Status::error(what + ": indices name missing accessor " + std::to_string(accessor_index));
+      return Status::error(what + ": indices name missing accessor " +
+                           std::to_string(accessor_index));
     }
     const int type = model_.accessors[static_cast<std::size_t>(accessor_index)].componentType;
-    if (type != TINYGLTF_COMPONENT_TYPE_UNSIGNED_BYTE && type != TINYGLTF_COMPONENT_TYPE_UNSIGNED_SHORT &&
+    if (type != TINYGLTF_COMPONENT_TYPE_UNSIGNED_BYTE &&
+        type != TINYGLTF_COMPONENT_TYPE_UNSIGNED_SHORT &&
         type != TINYGLTF_COMPONENT_TYPE_UNSIGNED_INT) {
-      return Status::error(what + ": index accessor " + std::to_string(accessor_index) + " has bad component type " +
-                           std::to_string(type));
+      return Status::error(what + ": index accessor " + std::to_string(accessor_index) +
+                           " has bad component type " + std::to_string(type));
     }
     Status status = reader_.read(accessor_index, 1, index_component, indices);
     if (!status) return Status::error(what + ": indices " + status.message());
@@ -961,7 +1111,8 @@ class SceneBuilder {
 
   // Strips and fans become lists with glTF's winding: strip triangle i is (i, i+1, i+2) for even
   // i and (i+1, i, i+2) for odd i; fan triangle i is (0, i+1, i+2).
-  static void triangulate(int mode, const std::vector<std::uint32_t>& in, std::vector<std::uint32_t>& out) {
+  static void triangulate(int mode, const std::vector<std::uint32_t>& in,
+                          std::vector<std::uint32_t>& out) {
     out.clear();
     if (mode == TINYGLTF_MODE_TRIANGLES) {
       out.assign(in.begin(), in.begin() + static_cast<std::ptrdiff_t>(in.size() / 3 * 3));
@@ -995,8 +1146,8 @@ class SceneBuilder {
 };
 
 // Parses bytes already in memory; `label` prefixes every message.
-Status parse_and_build(const unsigned char* data, std::size_t size, const std::string& base_dir, bool binary,
-                       const std::string& label, Scene& out) {
+Status parse_and_build(const unsigned char* data, std::size_t size, const std::string& base_dir,
+                       bool binary, const std::string& label, Scene& out) {
   out = Scene();
   if (size > kMaxFileBytes) {
     return Status::error(label + ": larger than " + std::to_string(kMaxFileBytes) + " bytes");
@@ -1015,17 +1166,20 @@ Status parse_and_build(const unsigned char* data, std::size_t size, const std::s
   FileAccess access{base_dir, {}};
   tinygltf::TinyGLTF parser;
   parser.SetImageLoader(skip_image, nullptr);
-  parser.SetFsCallbacks(tinygltf::FsCallbacks{external_file_exists, expand_nothing, read_whole_file, write_nothing, &access});
+  parser.SetFsCallbacks(tinygltf::FsCallbacks{external_file_exists, expand_nothing, read_whole_file,
+                                              write_nothing, &access});
   tinygltf::Model model;
   std::string error;
   std::string warning;
   bool parsed = false;
   try {
     if (binary) {
-      parsed = parser.LoadBinaryFromMemory(&model, &error, &warning, data, static_cast<unsigned int>(size), base_dir);
+      parsed = parser.LoadBinaryFromMemory(&model, &error, &warning, data,
+                                           static_cast<unsigned int>(size), base_dir);
     } else {
-      parsed = parser.LoadASCIIFromString(&model, &error, &warning, reinterpret_cast<const char*>(data),
-                                          static_cast<unsigned int>(size), base_dir);
+      parsed =
+          parser.LoadASCIIFromString(&model, &error, &warning, reinterpret_cast<const char*>(data),
+                                     static_cast<unsigned int>(size), base_dir);
     }
   } catch (const std::exception& e) {
     return Status::error(label + ": glTF parser failed: " + first_line(e.what()));
@@ -1078,17 +1232,20 @@ Status load_gltf(const std::string& path, Scene& out) {
   }
   const std::string extension = lower(path);
   bool binary = has_glb_magic(bytes.data(), bytes.size());
-  if (ends_with(extension, ".glb")) binary = true;
-  else if (ends_with(extension, ".gltf")) binary = false;
+  if (ends_with(extension, ".glb"))
+    binary = true;
+  else if (ends_with(extension, ".gltf"))
+    binary = false;
   if (bytes.empty()) return Status::error(path + ": empty file");
   return parse_and_build(bytes.data(), bytes.size(), parent_folder(path), binary, path, out);
 }
 
-Status load_gltf_from_memory(const unsigned char* data, std::size_t size, const std::string& base_dir, bool binary,
-                             Scene& out) {
+Status load_gltf_from_memory(const unsigned char* data, std::size_t size,
+                             const std::string& base_dir, bool binary, Scene& out) {
   out = Scene();
   if (data == nullptr || size == 0) return Status::error("<memory>: empty glTF data");
-  return parse_and_build(data, size, base_dir, binary || has_glb_magic(data, size), "<memory>", out);
+  return parse_and_build(data, size, base_dir, binary || has_glb_magic(data, size), "<memory>",
+                         out);
 }
 
 }  // namespace softao

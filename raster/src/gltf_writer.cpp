@@ -26,7 +26,7 @@ constexpr int kFloat = 5126;        // glTF componentType FLOAT
 constexpr int kUnsignedInt = 5125;  // glTF componentType UNSIGNED_INT
 constexpr int kArrayBuffer = 34962;
 constexpr int kElementArrayBuffer = 34963;
-constexpr std::uint32_t kGlbMagic = 0x46546C67u;  // "glTF"
+constexpr std::uint32_t kGlbMagic = 0x46546C67u;   // "glTF"
 constexpr std::uint32_t kJsonChunk = 0x4E4F534Au;  // "JSON"
 constexpr std::uint32_t kBinChunk = 0x004E4942u;   // "BIN\0"
 
@@ -55,8 +55,10 @@ class BinaryBuilder {
                      {"count", values.size() / static_cast<std::size_t>(components)},
                      {"type", type}};
     if (with_bounds) {
-      std::vector<float> lo(static_cast<std::size_t>(components), std::numeric_limits<float>::max());
-      std::vector<float> hi(static_cast<std::size_t>(components), std::numeric_limits<float>::lowest());
+      std::vector<float> lo(static_cast<std::size_t>(components),
+                            std::numeric_limits<float>::max());
+      std::vector<float> hi(static_cast<std::size_t>(components),
+                            std::numeric_limits<float>::lowest());
       for (std::size_t i = 0; i < values.size(); ++i) {
         const std::size_t c = i % static_cast<std::size_t>(components);
         lo[c] = std::min(lo[c], values[i]);
@@ -68,8 +70,8 @@ class BinaryBuilder {
     return add_accessor(std::move(accessor));
   }
   int add_indices(const std::vector<std::uint32_t>& indices) {
-    const int view = add_view(indices.data(), indices.size() * sizeof(std::uint32_t),
-                              kElementArrayBuffer);
+    const int view =
+        add_view(indices.data(), indices.size() * sizeof(std::uint32_t), kElementArrayBuffer);
     return add_accessor({{"bufferView", view},
                          {"componentType", kUnsignedInt},
                          {"count", indices.size()},
@@ -119,7 +121,9 @@ json mesh_json(const Mesh& mesh, BinaryBuilder& binary) {
   return out;
 }
 
-bool is_identity(const glm::dmat4& m) { return m == glm::dmat4(1.0); }
+bool is_identity(const glm::dmat4& m) {
+  return m == glm::dmat4(1.0);
+}
 
 json matrix_json(const glm::dmat4& m) {
   json values = json::array();
@@ -187,7 +191,8 @@ json build_document(const Scene& scene, BinaryBuilder& binary) {
 }
 
 void append_u32(std::vector<unsigned char>& out, std::uint32_t value) {
-  for (int shift = 0; shift < 32; shift += 8) out.push_back(static_cast<unsigned char>(value >> shift));
+  for (int shift = 0; shift < 32; shift += 8)
+    out.push_back(static_cast<unsigned char>(value >> shift));
 }
 
 std::vector<unsigned char> glb_bytes(const std::string& json_text,
@@ -226,8 +231,9 @@ Status write_file_atomically(const std::string& path, const std::vector<unsigned
     std::error_code ignored;
     std::filesystem::remove(temp, ignored);
     return Status::error("cannot write '" + path + "': " +
-                         (error ? error.message()
-                                : std::string(std::strerror(saved_errno != 0 ? saved_errno : EIO))));
+                         (error
+                              ? error.message()
+                              : std::string(std::strerror(saved_errno != 0 ? saved_errno : EIO))));
   }
   return {};
 }

@@ -42,7 +42,9 @@ namespace {
 constexpr long long kMaxReadSide = 1 << 16;
 constexpr long long kMaxReadPixels = 1LL << 28;
 
-std::string quoted(const std::string& path) { return "'" + path + "'"; }
+std::string quoted(const std::string& path) {
+  return "'" + path + "'";
+}
 
 Status check_image_args(const std::string& path, const void* pixels, int width, int height,
                         int channels, int max_channels) {
@@ -53,8 +55,7 @@ Status check_image_args(const std::string& path, const void* pixels, int width, 
                          std::to_string(height));
   }
   if (channels < 1 || channels > max_channels) {
-    return Status::error(quoted(path) + ": unsupported channel count " +
-                         std::to_string(channels));
+    return Status::error(quoted(path) + ": unsupported channel count " + std::to_string(channels));
   }
   return {};
 }
@@ -103,7 +104,9 @@ std::uint32_t byte_swap(std::uint32_t v) {
 
 // --- PFM header parsing -------------------------------------------------------------------
 
-bool is_space(unsigned char c) { return c == ' ' || c == '\t' || c == '\n' || c == '\r'; }
+bool is_space(unsigned char c) {
+  return c == ' ' || c == '\t' || c == '\n' || c == '\r';
+}
 
 class HeaderReader {
  public:

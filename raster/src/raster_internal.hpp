@@ -16,8 +16,8 @@ inline constexpr int kSubpixel = 1 << kSubpixelBits;
 // fit int32 with room to spare, and edge functions at any pixel fit int64.
 inline constexpr float kGuardBandPixels = 16000.0f;
 
-inline constexpr int kTileSize = 64;   // pixels; a tile is one parallel raster task
-inline constexpr int kBlockSize = 8;   // pixels; the unit of trivial accept/reject
+inline constexpr int kTileSize = 64;  // pixels; a tile is one parallel raster task
+inline constexpr int kBlockSize = 8;  // pixels; the unit of trivial accept/reject
 // Triangles per setup/binning chunk. Fixed, so the work split (and the order of triangles within
 // every tile) never depends on the thread count.
 inline constexpr std::size_t kChunkTriangles = 4096;
@@ -29,19 +29,19 @@ inline constexpr std::uint32_t kBackgroundId = 0xFFFFFFFFu;
 
 // Vertex outcodes, computed per vertex by the transform kernel.
 enum Outcode : std::int32_t {
-  kBehindNear = 1,    // w < near
-  kBeyondFar = 2,     // w > far
-  kLeft = 4,          // x < -w
-  kRight = 8,         // x > w
-  kBelow = 16,        // y < -w
-  kAbove = 32,        // y > w
-  kOutsideGuard = 64, // projected outside the guard band (only meaningful with w >= near)
+  kBehindNear = 1,     // w < near
+  kBeyondFar = 2,      // w > far
+  kLeft = 4,           // x < -w
+  kRight = 8,          // x > w
+  kBelow = 16,         // y < -w
+  kAbove = 32,         // y > w
+  kOutsideGuard = 64,  // projected outside the guard band (only meaningful with w >= near)
   kNonFinite = 128,
 };
 
 // Per-frame constants of the projection to fixed-point screen space.
 struct ScreenMapping {
-  float p00 = 1.0f, p11 = 1.0f;    // x_clip = p00 * x_view, y_clip = p11 * y_view, w = -z_view
+  float p00 = 1.0f, p11 = 1.0f;  // x_clip = p00 * x_view, y_clip = p11 * y_view, w = -z_view
   float half_width = 0.5f, half_height = 0.5f;
   float znear = 0.1f, zfar = 100.0f;
   float guard_min_x = 0, guard_max_x = 0, guard_min_y = 0, guard_max_y = 0;  // pixels
@@ -50,7 +50,7 @@ struct ScreenMapping {
 // Transformed vertices, planar. X/Y are snapped sub-pixel coordinates (valid when the outcode has
 // neither kBehindNear nor kOutsideGuard), inv_w = 1/w is what the depth buffer stores.
 struct VertexBuffer {
-  std::vector<float> x, y, z;      // view space
+  std::vector<float> x, y, z;  // view space
   std::vector<std::int32_t> sx, sy;
   std::vector<float> inv_w;
   std::vector<std::int32_t> outcode;
@@ -100,7 +100,7 @@ struct RasterTargets {
   int tiles_x = 0, tiles_y = 0;
   std::size_t stride = 0;  // tiles_x * kTileSize
   std::vector<float> inv_w;
-  std::vector<std::uint32_t> ids;  // chunk.first_id + local, kBackgroundId for none
+  std::vector<std::uint32_t> ids;        // chunk.first_id + local, kBackgroundId for none
   std::vector<std::uint16_t> fragments;  // only while GBufferChannels::fragments
   std::vector<std::uint8_t> tile_written;
   float clear_inv_w = 0.0f;  // 1/far: the strict depth test then rejects everything beyond far
@@ -115,10 +115,11 @@ struct Kernels {
   // Rasterizes every chunk's bin of tile (tx, ty) into the targets, in chunk order.
   void (*raster_tile)(const std::vector<Chunk>& chunks, int tx, int ty, RasterTargets& targets);
   // The same, also counting covered pixel centres into targets.fragments (diagnostics).
-  void (*raster_tile_counting)(const std::vector<Chunk>& chunks, int tx, int ty, RasterTargets& targets);
+  void (*raster_tile_counting)(const std::vector<Chunk>& chunks, int tx, int ty,
+                               RasterTargets& targets);
   // Resolves tile (tx, ty) into linear depth and, where the pointers are non-null, normals.
-  void (*resolve_tile)(const RasterTargets& targets, const FlatAttributes& attributes, int tx, int ty,
-                       float* depth, float* normal_x, float* normal_y, float* normal_z);
+  void (*resolve_tile)(const RasterTargets& targets, const FlatAttributes& attributes, int tx,
+                       int ty, float* depth, float* normal_x, float* normal_y, float* normal_z);
 };
 
 const Kernels& scalar_kernels();

@@ -30,7 +30,8 @@ constexpr double kPi = 3.14159265358979323846;
 constexpr std::size_t kTransformBatch = 16384;  // vertices per transform task
 
 double elapsed_ms(std::chrono::steady_clock::time_point since) {
-  return std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - since).count();
+  return std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - since)
+      .count();
 }
 
 struct TransformTask {
@@ -91,7 +92,8 @@ void Rasterizer::Impl::prepare_instances(const Scene& scene, const Camera& camer
     // Camera-relative: view × world composed in double, so far-away placements keep precision.
     const glm::dmat4 m = view * inst.world;
     for (int row = 0; row < 3; ++row) {
-      for (int col = 0; col < 4; ++col) matrices[12 * i + 4 * row + col] = static_cast<float>(m[col][row]);
+      for (int col = 0; col < 4; ++col)
+        matrices[12 * i + 4 * row + col] = static_cast<float>(m[col][row]);
     }
     for (std::size_t b = 0; b < mesh.positions.size(); b += kTransformBatch) {
       transform_tasks.push_back({i, b, std::min(b + kTransformBatch, mesh.positions.size())});
@@ -107,7 +109,8 @@ void Rasterizer::Impl::transform(const ScreenMapping& mapping) {
     const TransformTask& task = transform_tasks[k];
     const InstanceRange& r = instances[task.instance];
     kernels.transform(&r.mesh->positions[task.begin].x, task.end - task.begin,
-                      &matrices[12 * task.instance], mapping, vertices, r.first_vertex + task.begin);
+                      &matrices[12 * task.instance], mapping, vertices,
+                      r.first_vertex + task.begin);
   });
 }
 
@@ -138,7 +141,8 @@ void Rasterizer::Impl::resolve(const GBufferChannels& channels, GBuffer& out) {
   }
   const std::size_t tile_count = static_cast<std::size_t>(targets.tiles_x) * targets.tiles_y;
   context.pool().parallel_for(tile_count, [&](std::size_t tile, int) {
-    const int tx = static_cast<int>(tile % targets.tiles_x), ty = static_cast<int>(tile / targets.tiles_x);
+    const int tx = static_cast<int>(tile % targets.tiles_x),
+              ty = static_cast<int>(tile / targets.tiles_x);
     kernels.resolve_tile(targets, attributes, tx, ty, out.depth.data(),
                          channels.normals ? out.normal_x.data() : nullptr,
                          channels.normals ? out.normal_y.data() : nullptr,
@@ -153,7 +157,9 @@ void Rasterizer::Impl::resolve(const GBufferChannels& channels, GBuffer& out) {
       for (int x = x0; x < x1; ++x) {
         const std::uint32_t id = written ? targets.ids[src + x] : kBackgroundId;
         if (channels.materials) {
-          out.material[dst + x] = id == kBackgroundId ? kNoMaterial : static_cast<std::uint16_t>(attributes.material[id]);
+          out.material[dst + x] = id == kBackgroundId
+                                      ? kNoMaterial
+                                      : static_cast<std::uint16_t>(attributes.material[id]);
         }
         if (channels.fragments) out.fragments[dst + x] = written ? targets.fragments[src + x] : 0;
       }
@@ -172,7 +178,8 @@ Status Rasterizer::render(const Scene& scene, const Camera& camera, int width, i
                          std::to_string(kMaxImageSide));
   }
   if (Status s = camera.validate(); !s) return s;
-  if (scene.materials.size() > kNoMaterial) return Status::error("scene: more than 65535 materials");
+  if (scene.materials.size() > kNoMaterial)
+    return Status::error("scene: more than 65535 materials");
   Impl& im = *impl_;
   stats = RasterStats{};
   stats.triangles_in = scene.triangle_count();
@@ -238,7 +245,8 @@ Status Rasterizer::render(const Scene& scene, const Camera& camera, int width, i
     stats.triangles_culled += c.culled;
   }
   // Gathers index with signed 32-bit lanes.
-  if (ids >= 0x7FFFFFFFu) return Status::error("scene: more than 2^31 triangle pieces survive clipping");
+  if (ids >= 0x7FFFFFFFu)
+    return Status::error("scene: more than 2^31 triangle pieces survive clipping");
   // Attributes become planar and dense, indexed by global id, for the resolve's gathers.
   FlatAttributes& fa = im.attributes;
   fa.normal_x.resize(ids);
@@ -261,8 +269,8 @@ Status Rasterizer::render(const Scene& scene, const Camera& camera, int width, i
   start = std::chrono::steady_clock::now();
   // Tile columns of one row are adjacent in memory; dynamic scheduling balances busy tiles.
   im.context.pool().parallel_for(t.tile_written.size(), [&](std::size_t tile, int) {
-    (channels.fragments ? im.kernels.raster_tile_counting : im.kernels.raster_tile)(im.chunks, static_cast<int>(tile % t.tiles_x),
-                           static_cast<int>(tile / t.tiles_x), t);
+    (channels.fragments ? im.kernels.raster_tile_counting : im.kernels.raster_tile)(
+        im.chunks, static_cast<int>(tile % t.tiles_x), static_cast<int>(tile / t.tiles_x), t);
   });
   stats.raster_ms = elapsed_ms(start);
 

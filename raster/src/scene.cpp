@@ -44,7 +44,9 @@ std::vector<std::uint32_t> referenced_vertices(const Mesh& mesh) {
   return vertices;
 }
 
-bool is_finite(const glm::dvec3& p) { return std::isfinite(p.x) && std::isfinite(p.y) && std::isfinite(p.z); }
+bool is_finite(const glm::dvec3& p) {
+  return std::isfinite(p.x) && std::isfinite(p.y) && std::isfinite(p.z);
+}
 
 bool is_finite(const glm::dmat4& m) {
   for (int c = 0; c < 4; ++c) {
@@ -75,7 +77,8 @@ Bounds Scene::world_bounds() const {
     const Mesh& mesh = meshes[instance.mesh];
     for (std::uint32_t v : used[instance.mesh]) {
       // World matrices are affine (glTF node transforms), so w stays 1.
-      const glm::dvec3 p = glm::dvec3(instance.world * glm::dvec4(glm::dvec3(mesh.positions[v]), 1.0));
+      const glm::dvec3 p =
+          glm::dvec3(instance.world * glm::dvec4(glm::dvec3(mesh.positions[v]), 1.0));
       // Non-finite vertices are dropped by the rasterizer, so they do not count here either.
       if (is_finite(p)) bounds.extend(p);
     }
@@ -87,8 +90,8 @@ Status Scene::validate() const {
   for (std::size_t m = 0; m < meshes.size(); ++m) {
     const Mesh& mesh = meshes[m];
     if (mesh.indices.size() % 3 != 0) {
-      return Status::error(mesh_label(*this, m) + ": index count " + std::to_string(mesh.indices.size()) +
-                           " is not a multiple of 3");
+      return Status::error(mesh_label(*this, m) + ": index count " +
+                           std::to_string(mesh.indices.size()) + " is not a multiple of 3");
     }
     if (mesh.material >= materials.size()) {
       return Status::error(mesh_label(*this, m) + ": material " + std::to_string(mesh.material) +
@@ -96,7 +99,8 @@ Status Scene::validate() const {
     }
     if (!mesh.vertex_ao.empty() && mesh.vertex_ao.size() != mesh.positions.size()) {
       return Status::error(mesh_label(*this, m) + ": " + std::to_string(mesh.vertex_ao.size()) +
-                           " baked AO values for " + std::to_string(mesh.positions.size()) + " vertices");
+                           " baked AO values for " + std::to_string(mesh.positions.size()) +
+                           " vertices");
     }
     for (std::size_t i = 0; i < mesh.indices.size(); ++i) {
       if (mesh.indices[i] >= mesh.positions.size()) {
@@ -108,17 +112,19 @@ Status Scene::validate() const {
   }
   for (std::size_t i = 0; i < instances.size(); ++i) {
     if (instances[i].mesh >= meshes.size()) {
-      return Status::error("instance " + std::to_string(i) + ": mesh " + std::to_string(instances[i].mesh) +
-                           " out of range (" + std::to_string(meshes.size()) + " meshes)");
+      return Status::error("instance " + std::to_string(i) + ": mesh " +
+                           std::to_string(instances[i].mesh) + " out of range (" +
+                           std::to_string(meshes.size()) + " meshes)");
     }
     if (!is_finite(instances[i].world)) {
-      return Status::error("instance " + std::to_string(i) + " (" + mesh_label(*this, instances[i].mesh) +
-                           "): non-finite world matrix");
+      return Status::error("instance " + std::to_string(i) + " (" +
+                           mesh_label(*this, instances[i].mesh) + "): non-finite world matrix");
     }
   }
   for (std::size_t c = 0; c < cameras.size(); ++c) {
     if (!is_finite(cameras[c].world)) {
-      return Status::error("camera " + std::to_string(c) + " '" + cameras[c].name + "': non-finite world matrix");
+      return Status::error("camera " + std::to_string(c) + " '" + cameras[c].name +
+                           "': non-finite world matrix");
     }
   }
   return Status();

@@ -21,7 +21,9 @@ struct ScreenVertex {
 };
 
 // floor(value / 256): an arithmetic shift (well defined for negative values since C++20).
-std::int64_t floor_div_subpixel(std::int64_t value) { return value >> kSubpixelBits; }
+std::int64_t floor_div_subpixel(std::int64_t value) {
+  return value >> kSubpixelBits;
+}
 
 // Sutherland-Hodgman against one plane d(v) >= 0. The intersection is always computed from the
 // inside vertex towards the outside one, so two triangles sharing a clipped edge get the very
@@ -86,7 +88,8 @@ class ChunkBuilder {
   }
 
  private:
-  static std::int64_t signed_area(const ScreenVertex& a, const ScreenVertex& b, const ScreenVertex& c) {
+  static std::int64_t signed_area(const ScreenVertex& a, const ScreenVertex& b,
+                                  const ScreenVertex& c) {
     return static_cast<std::int64_t>(b.x - a.x) * (c.y - a.y) -
            static_cast<std::int64_t>(c.x - a.x) * (b.y - a.y);
   }
@@ -126,7 +129,8 @@ class ChunkBuilder {
       return;
     }
     ClipVertex a[16], b[16];
-    for (int k = 0; k < 3; ++k) a[k] = {double(map.p00) * p[k].x, double(map.p11) * p[k].y, -p[k].z, k};
+    for (int k = 0; k < 3; ++k)
+      a[k] = {double(map.p00) * p[k].x, double(map.p11) * p[k].y, -p[k].z, k};
     const double znear = double(map.znear);
     int n = clip_polygon(a, 3, b, [&](const ClipVertex& c) { return c.w - znear; });
     ClipVertex* poly = b;
@@ -183,10 +187,14 @@ class ChunkBuilder {
     const std::int32_t min_y = std::min({v0.y, v1.y, v2.y}), max_y = std::max({v0.y, v1.y, v2.y});
     constexpr std::int64_t kHalf = kSubpixel / 2;
     TriangleSetup t{};
-    t.min_x = static_cast<std::int32_t>(std::max<std::int64_t>(floor_div_subpixel(min_x - kHalf + kSubpixel - 1), 0));
-    t.min_y = static_cast<std::int32_t>(std::max<std::int64_t>(floor_div_subpixel(min_y - kHalf + kSubpixel - 1), 0));
-    t.max_x = static_cast<std::int32_t>(std::min<std::int64_t>(floor_div_subpixel(max_x - kHalf), frame_.width - 1));
-    t.max_y = static_cast<std::int32_t>(std::min<std::int64_t>(floor_div_subpixel(max_y - kHalf), frame_.height - 1));
+    t.min_x = static_cast<std::int32_t>(
+        std::max<std::int64_t>(floor_div_subpixel(min_x - kHalf + kSubpixel - 1), 0));
+    t.min_y = static_cast<std::int32_t>(
+        std::max<std::int64_t>(floor_div_subpixel(min_y - kHalf + kSubpixel - 1), 0));
+    t.max_x = static_cast<std::int32_t>(
+        std::min<std::int64_t>(floor_div_subpixel(max_x - kHalf), frame_.width - 1));
+    t.max_y = static_cast<std::int32_t>(
+        std::min<std::int64_t>(floor_div_subpixel(max_y - kHalf), frame_.height - 1));
     if (t.min_x > t.max_x || t.min_y > t.max_y) return false;
     t.narrow = max_x - min_x < 8 * kSubpixel;
 
@@ -222,7 +230,8 @@ class ChunkBuilder {
       for (int tx = tx0; tx <= tx1; ++tx) {
         if (test_tiles && !overlaps_tile(t, tx * kTileSize, ty * kTileSize)) continue;
         chunk_.scratch_pairs.push_back(
-            (static_cast<std::uint32_t>(ty * frame_.tiles_x + tx) << 16) | static_cast<std::uint32_t>(local));
+            (static_cast<std::uint32_t>(ty * frame_.tiles_x + tx) << 16) |
+            static_cast<std::uint32_t>(local));
         binned = true;
       }
     }
@@ -236,8 +245,9 @@ class ChunkBuilder {
   // Conservative: false only if some edge excludes every pixel centre of the tile.
   static bool overlaps_tile(const TriangleSetup& t, int x, int y) {
     for (int e = 0; e < 3; ++e) {
-      const std::int64_t at = t.edge_origin[e] +
-          (static_cast<std::int64_t>(t.step_x[e]) * x + static_cast<std::int64_t>(t.step_y[e]) * y) * kSubpixel;
+      const std::int64_t at = t.edge_origin[e] + (static_cast<std::int64_t>(t.step_x[e]) * x +
+                                                  static_cast<std::int64_t>(t.step_y[e]) * y) *
+                                                     kSubpixel;
       const std::int64_t sx = static_cast<std::int64_t>(t.step_x[e]) * (kTileSize - 1) * kSubpixel;
       const std::int64_t sy = static_cast<std::int64_t>(t.step_y[e]) * (kTileSize - 1) * kSubpixel;
       if (at + std::max<std::int64_t>(sx, 0) + std::max<std::int64_t>(sy, 0) < 0) return false;
@@ -251,7 +261,8 @@ class ChunkBuilder {
 
 }  // namespace
 
-void setup_and_bin_chunk(const SetupFrame& frame, std::size_t first, std::size_t count, Chunk& chunk) {
+void setup_and_bin_chunk(const SetupFrame& frame, std::size_t first, std::size_t count,
+                         Chunk& chunk) {
   chunk.setups.clear();
   chunk.attributes.clear();
   chunk.scratch_pairs.clear();
@@ -259,8 +270,9 @@ void setup_and_bin_chunk(const SetupFrame& frame, std::size_t first, std::size_t
 
   const std::vector<InstanceRange>& instances = *frame.instances;
   // The instance holding triangle `first`: the last one starting at or before it.
-  auto it = std::upper_bound(instances.begin(), instances.end(), first,
-                             [](std::size_t g, const InstanceRange& r) { return g < r.first_triangle; });
+  auto it =
+      std::upper_bound(instances.begin(), instances.end(), first,
+                       [](std::size_t g, const InstanceRange& r) { return g < r.first_triangle; });
   std::size_t k = static_cast<std::size_t>(it - instances.begin()) - 1;
   ChunkBuilder builder(frame, chunk);
   for (std::size_t g = first; g < first + count; ++g) {

@@ -153,7 +153,8 @@ void shade_rows(const KernelParams& p, int y_begin, int y_end) {
       std::memcpy(ny, p.normal_y + i, bytes);
       std::memcpy(nz, p.normal_z + i, bytes);
       if (p.ao) std::memcpy(ao, p.ao + i, bytes);
-      std::memcpy(material, p.material + i, static_cast<std::size_t>(count) * sizeof(std::uint16_t));
+      std::memcpy(material, p.material + i,
+                  static_cast<std::size_t>(count) * sizeof(std::uint16_t));
       const GroupInput in{nx, ny, nz, p.ao ? ao : nullptr, material};
       write_pixels(out_row, x0, count, shade_group(p, in, x0, ray_y));
     }

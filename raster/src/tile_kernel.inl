@@ -11,7 +11,8 @@ inline void transform_vertices(const float* positions, std::size_t count, const 
                                const ScreenMapping& map, VertexBuffer& out, std::size_t out_begin) {
   const i32x8 lane3 = iota_i() * splat_i(3);
   for (std::size_t i = 0; i < count; i += kLanes) {
-    const int n = static_cast<int>(count - i < static_cast<std::size_t>(kLanes) ? count - i : kLanes);
+    const int n =
+        static_cast<int>(count - i < static_cast<std::size_t>(kLanes) ? count - i : kLanes);
     const m8 active = mask_first(n);
     const float* base = positions + 3 * i;
     const f32x8 px = gather(base, lane3, active);
@@ -30,11 +31,14 @@ inline void transform_vertices(const float* positions, std::size_t count, const 
     // Screen position in pixels, y down; clamped so the conversion below never overflows.
     const f32x8 sx_px = (xc * inv_w) * splat(map.half_width) + splat(map.half_width);
     const f32x8 sy_px = splat(map.half_height) - (yc * inv_w) * splat(map.half_height);
-    const m8 outside_guard = !((sx_px >= splat(map.guard_min_x)) & (sx_px <= splat(map.guard_max_x)) &
-                               (sy_px >= splat(map.guard_min_y)) & (sy_px <= splat(map.guard_max_y)));
+    const m8 outside_guard =
+        !((sx_px >= splat(map.guard_min_x)) & (sx_px <= splat(map.guard_max_x)) &
+          (sy_px >= splat(map.guard_min_y)) & (sy_px <= splat(map.guard_max_y)));
     const f32x8 limit = splat(32000.0f * kSubpixel);
-    const f32x8 sx_sub = min(max(round(sx_px * splat(float(kSubpixel))), splat(0.0f) - limit), limit);
-    const f32x8 sy_sub = min(max(round(sy_px * splat(float(kSubpixel))), splat(0.0f) - limit), limit);
+    const f32x8 sx_sub =
+        min(max(round(sx_px * splat(float(kSubpixel))), splat(0.0f) - limit), limit);
+    const f32x8 sy_sub =
+        min(max(round(sy_px * splat(float(kSubpixel))), splat(0.0f) - limit), limit);
 
     i32x8 code = splat_i(0);
     code = code | select(behind, splat_i(kBehindNear), splat_i(0));
@@ -60,7 +64,9 @@ inline void transform_vertices(const float* positions, std::size_t count, const 
 
 // ---- tile rasterization ---------------------------------------------------------------------
 
-inline std::int64_t floor_div_subpixel(std::int64_t value) { return value >> kSubpixelBits; }
+inline std::int64_t floor_div_subpixel(std::int64_t value) {
+  return value >> kSubpixelBits;
+}
 
 // One 8×8 block of one triangle. Edges that cover the whole block are skipped per row; the others
 // are evaluated exactly in int32 (see ScreenMapping's guard band for the bounds).
@@ -71,9 +77,9 @@ inline void raster_block(const TriangleSetup& t, int bx, int by, int x0, int x1,
   i32x8 edge_dy[3];
   int crossing = 0;
   for (int e = 0; e < 3; ++e) {
-    const std::int64_t at_block = t.edge_origin[e] +
-                                  (static_cast<std::int64_t>(t.step_x[e]) * bx +
-                                   static_cast<std::int64_t>(t.step_y[e]) * by) * kSubpixel;
+    const std::int64_t at_block = t.edge_origin[e] + (static_cast<std::int64_t>(t.step_x[e]) * bx +
+                                                      static_cast<std::int64_t>(t.step_y[e]) * by) *
+                                                         kSubpixel;
     // inside <=> edge + bias >= 0 <=> floor((edge + bias) / 256) + i*step_x + j*step_y >= 0,
     // exactly, because the remainder lies in [0, 256).
     const std::int64_t q = floor_div_subpixel(at_block);
@@ -81,8 +87,8 @@ inline void raster_block(const TriangleSetup& t, int bx, int by, int x0, int x1,
     const std::int64_t sy7 = static_cast<std::int64_t>(t.step_y[e]) * (kBlockSize - 1);
     const std::int64_t lo = q + (sx7 < 0 ? sx7 : 0) + (sy7 < 0 ? sy7 : 0);
     const std::int64_t hi = q + (sx7 > 0 ? sx7 : 0) + (sy7 > 0 ? sy7 : 0);
-    if (hi < 0) return;       // the whole block is outside this edge
-    if (lo >= 0) continue;    // the whole block is inside this edge
+    if (hi < 0) return;     // the whole block is outside this edge
+    if (lo >= 0) continue;  // the whole block is inside this edge
     edge_row[crossing] = splat_i(static_cast<std::int32_t>(q)) + iota_i() * splat_i(t.step_x[e]);
     edge_dy[crossing] = splat_i(t.step_y[e]);
     ++crossing;
@@ -110,7 +116,9 @@ inline void raster_block(const TriangleSetup& t, int bx, int by, int x0, int x1,
         const std::size_t offset = static_cast<std::size_t>(y) * targets.stride + bx;
         if constexpr (kCountFragments) {
           for (int mask = bits(covered); mask != 0; mask &= mask - 1) {
-            std::uint16_t& count = targets.fragments[offset + static_cast<std::size_t>(__builtin_ctz(static_cast<unsigned>(mask)))];
+            std::uint16_t& count =
+                targets.fragments[offset + static_cast<std::size_t>(
+                                               __builtin_ctz(static_cast<unsigned>(mask)))];
             if (count != 0xFFFF) ++count;
           }
         }
@@ -135,8 +143,10 @@ inline void raster_span_rows(const TriangleSetup& t, int span_x, int x0, int x1,
   i32x8 edge_dy[3];
   for (int e = 0; e < 3; ++e) {
     const std::int64_t at = t.edge_origin[e] + (static_cast<std::int64_t>(t.step_x[e]) * span_x +
-                                                static_cast<std::int64_t>(t.step_y[e]) * y0) * kSubpixel;
-    edge[e] = splat_i(static_cast<std::int32_t>(floor_div_subpixel(at))) + iota_i() * splat_i(t.step_x[e]);
+                                                static_cast<std::int64_t>(t.step_y[e]) * y0) *
+                                                   kSubpixel;
+    edge[e] = splat_i(static_cast<std::int32_t>(floor_div_subpixel(at))) +
+              iota_i() * splat_i(t.step_x[e]);
     edge_dy[e] = splat_i(t.step_y[e]);
   }
   const double depth_start = t.depth_origin + t.depth_dx * span_x + t.depth_dy * y0;
@@ -152,13 +162,15 @@ inline void raster_span_rows(const TriangleSetup& t, int span_x, int x0, int x1,
       const std::size_t offset = static_cast<std::size_t>(y) * targets.stride + span_x;
       if constexpr (kCountFragments) {
         for (int mask = bits(covered); mask != 0; mask &= mask - 1) {
-          std::uint16_t& count = targets.fragments[offset + static_cast<std::size_t>(__builtin_ctz(static_cast<unsigned>(mask)))];
+          std::uint16_t& count = targets.fragments[offset + static_cast<std::size_t>(__builtin_ctz(
+                                                                static_cast<unsigned>(mask)))];
           if (count != 0xFFFF) ++count;
         }
       }
       float* depth_ptr = targets.inv_w.data() + offset;
       float* id_ptr = reinterpret_cast<float*>(targets.ids.data() + offset);
-      const f32x8 depth = splat(depth_base + depth_step_y * static_cast<float>(y - y0)) + depth_lanes;
+      const f32x8 depth =
+          splat(depth_base + depth_step_y * static_cast<float>(y - y0)) + depth_lanes;
       const f32x8 stored = load(depth_ptr);
       const m8 pass = covered & (depth > stored);
       store(depth_ptr, select(pass, depth, stored));
@@ -220,20 +232,23 @@ inline void raster_tile(const std::vector<Chunk>& chunks, int tx, int ty, Raster
 // Linear depth = 1 / (1/w) and gathered face normals for one tile; background gets 0. Output
 // rows are tight (stride = width): the last group of a row is stored masked, since the next
 // row's pixels may belong to another thread's tile.
-inline void resolve_tile(const RasterTargets& targets, const FlatAttributes& attributes, int tx, int ty,
-                         float* depth, float* normal_x, float* normal_y, float* normal_z) {
+inline void resolve_tile(const RasterTargets& targets, const FlatAttributes& attributes, int tx,
+                         int ty, float* depth, float* normal_x, float* normal_y, float* normal_z) {
   const int width = targets.width;
   const int x0 = tx * kTileSize, y0 = ty * kTileSize;
   const int x1 = x0 + kTileSize < width ? x0 + kTileSize : width;
   const int y1 = y0 + kTileSize < targets.height ? y0 + kTileSize : targets.height;
-  const bool written = targets.tile_written[static_cast<std::size_t>(ty) * targets.tiles_x + tx] != 0;
+  const bool written =
+      targets.tile_written[static_cast<std::size_t>(ty) * targets.tiles_x + tx] != 0;
   const i32x8 background = splat_i(static_cast<std::int32_t>(kBackgroundId));
   for (int y = y0; y < y1; ++y) {
     const std::size_t src = static_cast<std::size_t>(y) * targets.stride;
     const std::size_t dst = static_cast<std::size_t>(y) * width;
     for (int x = x0; x < x1; x += kLanes) {
       const m8 lanes = mask_first(x1 - x);
-      const i32x8 id = written ? load_i(reinterpret_cast<const std::int32_t*>(targets.ids.data() + src + x)) : background;
+      const i32x8 id =
+          written ? load_i(reinterpret_cast<const std::int32_t*>(targets.ids.data() + src + x))
+                  : background;
       const m8 drawn = !(id == background);
       const f32x8 inv_w = written ? load(targets.inv_w.data() + src + x) : splat(1.0f);
       store_masked(depth + dst + x, lanes, select(drawn, splat(1.0f) / inv_w, splat(0.0f)));

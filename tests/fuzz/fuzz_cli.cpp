@@ -26,12 +26,11 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
     return 0;
   }
   // Accepted values must be inside the documented bounds.
-  const bool in_bounds = options.width >= 1 && options.height >= 1 &&
-                         options.width <= softao::kMaxImageSide &&
-                         options.height <= softao::kMaxImageSide && options.directions >= 1 &&
-                         options.steps >= 1 && options.repeat >= 1 &&
-                         options.effective_samples() >= 1 &&
-                         options.effective_samples() <= softao::cli::kMaxSamples;
+  const bool in_bounds =
+      options.width >= 1 && options.height >= 1 && options.width <= softao::kMaxImageSide &&
+      options.height <= softao::kMaxImageSide && options.directions >= 1 && options.steps >= 1 &&
+      options.repeat >= 1 && options.effective_samples() >= 1 &&
+      options.effective_samples() <= softao::cli::kMaxSamples;
   if (!in_bounds) std::abort();
   (void)softao::cli::render_flags_help();
   return 0;

@@ -13,12 +13,12 @@ namespace softao {
 
 // Horizon-based AO (Bavoil & Sainz 2008). Needs gbuffer.depth and face normals.
 struct HbaoSettings {
-  float radius = 1.0f;        // world units, > 0
-  int directions = 8;         // [1, 64] image-space directions, rotated per pixel
-  int steps = 6;              // [1, 64] steps per direction (fewer when R projects small)
-  float angle_bias = 0.5236f; // radians, [0, pi/2): tangent angle bias against self-occlusion
-  float attenuation = 1.0f;   // W0 in W(r) = W0 (1 - r^2), [0, inf)
-  float contrast = 1.0f;      // AO multiplier, [0, inf)
+  float radius = 1.0f;         // world units, > 0
+  int directions = 8;          // [1, 64] image-space directions, rotated per pixel
+  int steps = 6;               // [1, 64] steps per direction (fewer when R projects small)
+  float angle_bias = 0.5236f;  // radians, [0, pi/2): tangent angle bias against self-occlusion
+  float attenuation = 1.0f;    // W0 in W(r) = W0 (1 - r^2), [0, inf)
+  float contrast = 1.0f;       // AO multiplier, [0, inf)
 };
 
 // Normal-oriented hemisphere SSAO (Crytek / Mittring, as refined by Chapman). Needs depth and

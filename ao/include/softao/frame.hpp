@@ -28,9 +28,9 @@ enum class AoMode { kNone, kSsao, kHbao, kUnsharp, kRaytrace, kBaked };
 
 struct AoSettings {
   AoMode mode = AoMode::kHbao;
-  float radius = 1.0f;    // world units, shared by every mode
-  HbaoSettings hbao;      // hbao.radius is overwritten by `radius`
-  SsaoSettings ssao;      // likewise
+  float radius = 1.0f;  // world units, shared by every mode
+  HbaoSettings hbao;    // hbao.radius is overwritten by `radius`
+  SsaoSettings ssao;    // likewise
   UnsharpSettings unsharp;
   int raytrace_samples = 64;  // rays per pixel for kRaytrace
 };
@@ -53,11 +53,11 @@ struct FrameSettings {
 };
 
 struct FrameTimings {
-  double raster_ms = 0.0;   // transform + bin + raster + resolve
+  double raster_ms = 0.0;  // transform + bin + raster + resolve
   double ao_ms = 0.0;
   double blur_ms = 0.0;
   double shade_ms = 0.0;
-  double frame_ms = 0.0;    // everything from the loaded scene to finished buffers
+  double frame_ms = 0.0;  // everything from the loaded scene to finished buffers
   RasterStats raster;
 };
 
@@ -65,8 +65,8 @@ struct FrameTimings {
 struct FrameResult {
   GBuffer gbuffer;
   Projection projection;
-  std::vector<float> ao;            // k_A after the blur, width × height (1 with AoMode::kNone)
-  std::vector<std::uint8_t> rgb;    // shaded image, 3 bytes per pixel, when outputs.shaded
+  std::vector<float> ao;          // k_A after the blur, width × height (1 with AoMode::kNone)
+  std::vector<std::uint8_t> rgb;  // shaded image, 3 bytes per pixel, when outputs.shaded
 };
 
 // Hook for the ray-traced reference (implemented by the optional Embree target).

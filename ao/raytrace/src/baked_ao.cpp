@@ -39,8 +39,7 @@ class BakedAo final : public RayTracedAo {
     return std::clamp(value, 0.0f, 1.0f);
   }
   // The hit along `direction` from `eye` beyond `near_t`; false on a miss.
-  bool trace(const glm::dvec3& eye, const glm::dvec3& direction, double near_t,
-             float& value) const;
+  bool trace(const glm::dvec3& eye, const glm::dvec3& direction, double near_t, float& value) const;
 
   Context& context_;
   EmbreeWorld world_;

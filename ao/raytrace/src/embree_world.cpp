@@ -33,7 +33,9 @@ void tangent_basis(const glm::dvec3& n, glm::dvec3& t1, glm::dvec3& t2) {
   t2 = {b, sign + n.y * n.y * a, -n.y};
 }
 
-EmbreeWorld::~EmbreeWorld() { release(); }
+EmbreeWorld::~EmbreeWorld() {
+  release();
+}
 
 void EmbreeWorld::release() {
   if (scene_ != nullptr) rtcReleaseScene(scene_);  // before the device it belongs to
@@ -60,7 +62,8 @@ std::string EmbreeWorld::take_error() {
 
 Status EmbreeWorld::build(Context& context, const Scene& scene, const std::string& who) {
   release();
-  if (Status status = scene.validate(); !status) return Status::error(who + ": " + status.message());
+  if (Status status = scene.validate(); !status)
+    return Status::error(who + ": " + status.message());
   std::uint64_t vertex_total = 0;
   std::uint64_t triangle_total = 0;
   for (const Instance& instance : scene.instances) {

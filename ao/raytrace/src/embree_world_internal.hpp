@@ -30,7 +30,9 @@ inline std::uint64_t mix64(std::uint64_t value) {
   return value ^ (value >> 31);
 }
 
-inline double to_unit(std::uint64_t bits) { return static_cast<double>(bits >> 11) * 0x1.0p-53; }
+inline double to_unit(std::uint64_t bits) {
+  return static_cast<double>(bits >> 11) * 0x1.0p-53;
+}
 
 inline double radical_inverse_base2(std::uint32_t index) {
   index = (index << 16) | (index >> 16);
@@ -79,7 +81,7 @@ class EmbreeWorld {
   Status build(Context& context, const Scene& scene, const std::string& who);
 
   RTCScene scene() const { return scene_; }
-  const glm::dvec3& origin() const { return origin_; }  // world position of the BVH's (0,0,0)
+  const glm::dvec3& origin() const { return origin_; }   // world position of the BVH's (0,0,0)
   double scene_radius() const { return scene_radius_; }  // bounds half-diagonal (> 0)
   // The flattened triangle a hit's primID names: its instance and its triangle in that mesh.
   std::uint32_t triangle_instance(std::uint32_t prim) const { return triangle_instance_[prim]; }

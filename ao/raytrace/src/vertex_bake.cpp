@@ -16,12 +16,12 @@ using namespace vertex_ao_detail;
 
 constexpr int kMaxSamples = 1 << 16;
 constexpr std::size_t kBatchVertices = std::size_t{1} << 14;  // progress granularity
-constexpr std::size_t kChunkVertices = 64;                   // one parallel_for index
+constexpr std::size_t kChunkVertices = 64;                    // one parallel_for index
 
 // Where one vertex's rays start, and what they are about.
 struct VertexJob {
-  glm::dvec3 origin;   // relative to the BVH origin
-  glm::dvec3 normal;   // unit, world space
+  glm::dvec3 origin;      // relative to the BVH origin
+  glm::dvec3 normal;      // unit, world space
   std::uint64_t key = 0;  // global vertex index: seeds the sample sequence
   float* out = nullptr;
 };
@@ -140,9 +140,9 @@ Mesh world_copy(const Scene& scene, std::size_t instance_index,
   const Instance& instance = scene.instances[instance_index];
   const Mesh& source = scene.meshes[instance.mesh];
   Mesh mesh;
-  mesh.name = (source.name.empty() ? std::string("mesh ") + std::to_string(instance.mesh)
-                                   : source.name) +
-              " (instance " + std::to_string(instance_index) + ")";
+  mesh.name =
+      (source.name.empty() ? std::string("mesh ") + std::to_string(instance.mesh) : source.name) +
+      " (instance " + std::to_string(instance_index) + ")";
   mesh.material = source.material;
   mesh.positions.reserve(position.size());
   for (const glm::dvec3& p : position) mesh.positions.emplace_back(glm::vec3(p));
@@ -173,12 +173,13 @@ Status bake_vertex_ao(Context& context, const Scene& scene, const BakeSettings& 
   EmbreeWorld world;
   const auto build_start = std::chrono::steady_clock::now();
   if (Status status = world.build(context, scene, "bake"); !status) return status;
-  counts.build_ms = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() -
-                                                               build_start)
-                        .count();
+  counts.build_ms =
+      std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - build_start)
+          .count();
 
   std::uint64_t total = 0;
-  for (const Instance& instance : scene.instances) total += scene.meshes[instance.mesh].positions.size();
+  for (const Instance& instance : scene.instances)
+    total += scene.meshes[instance.mesh].positions.size();
 
   Scene baked;
   baked.materials = scene.materials;
@@ -219,8 +220,8 @@ Status bake_vertex_ao(Context& context, const Scene& scene, const BakeSettings& 
     const bool last = i + 1 == scene.instances.size();
     if (jobs.size() >= kBatchVertices || last) {
       run_batch(context, world, jobs, settings.radius, settings.samples);
-      counts.rays += static_cast<std::uint64_t>(jobs.size()) *
-                     static_cast<std::uint64_t>(settings.samples);
+      counts.rays +=
+          static_cast<std::uint64_t>(jobs.size()) * static_cast<std::uint64_t>(settings.samples);
       jobs.clear();
       if (progress) progress(done, total);
     }

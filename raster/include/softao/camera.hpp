@@ -19,7 +19,7 @@ struct Camera {
   double znear = 0.1;
   double zfar = 100.0;
 
-  glm::dmat4 view() const;   // world -> view
+  glm::dmat4 view() const;  // world -> view
   // The camera as `softao render` flags that reproduce it.
   std::string to_flags() const;
   // Fails for a degenerate view (eye == target, up parallel to the view), fov or clip planes.

@@ -20,8 +20,8 @@ bool cpu_has_avx2();
 int hardware_threads();
 
 struct ContextOptions {
-  int threads = 0;                          // total compute threads incl. the caller; 0 = hardware
-  SimdRequest simd = SimdRequest::kAuto;    // kAvx2 on a CPU without it is an error
+  int threads = 0;                        // total compute threads incl. the caller; 0 = hardware
+  SimdRequest simd = SimdRequest::kAuto;  // kAvx2 on a CPU without it is an error
 };
 
 class Context {

@@ -30,8 +30,8 @@ struct RasterStats {
   std::uint64_t triangles_dropped = 0;     // degenerate or non-finite
   std::uint64_t triangles_culled = 0;      // back-facing or outside the view
   double transform_ms = 0.0;
-  double bin_ms = 0.0;        // setup + clipping + binning
-  double raster_ms = 0.0;     // tile rasterization
+  double bin_ms = 0.0;     // setup + clipping + binning
+  double raster_ms = 0.0;  // tile rasterization
   double resolve_ms = 0.0;
   double total_ms() const { return transform_ms + bin_ms + raster_ms + resolve_ms; }
 };

@@ -16,14 +16,14 @@ namespace softao {
 
 struct Material {
   std::string name;
-  glm::vec4 base_color{1.0f};   // glTF baseColorFactor (linear RGBA)
-  bool double_sided = false;    // false: back faces are culled
+  glm::vec4 base_color{1.0f};  // glTF baseColorFactor (linear RGBA)
+  bool double_sided = false;   // false: back faces are culled
 };
 
 // One triangle list. Strips and fans are converted to lists at load time, with glTF's winding.
 struct Mesh {
   std::string name;
-  std::vector<glm::vec3> positions;  // mesh space
+  std::vector<glm::vec3> positions;    // mesh space
   std::vector<std::uint32_t> indices;  // 3 per triangle, each < positions.size()
   std::uint32_t material = 0;          // index into Scene::materials
   // Baked ambient occlusion per vertex (k_A in [0, 1]), aligned with `positions`; empty when the
@@ -44,7 +44,7 @@ struct SceneCamera {
   glm::dmat4 world{1.0};  // camera -> world; the camera looks down its local -Z, up is local +Y
   double yfov = 0.0;      // radians
   double znear = 0.0;
-  double zfar = 0.0;      // 0 = infinite (glTF: absent)
+  double zfar = 0.0;  // 0 = infinite (glTF: absent)
 };
 
 struct Bounds {
@@ -73,8 +73,8 @@ struct Scene {
 // Textures are never decoded. Errors name the file and what is wrong.
 Status load_gltf(const std::string& path, Scene& out);
 // The same from memory (for fuzzing and embedders); base_dir resolves external URIs.
-Status load_gltf_from_memory(const unsigned char* data, std::size_t size, const std::string& base_dir,
-                             bool binary, Scene& out);
+Status load_gltf_from_memory(const unsigned char* data, std::size_t size,
+                             const std::string& base_dir, bool binary, Scene& out);
 
 // Scenes generated in code. Names: "default", "cornell", "spheres", "city:N".
 Status make_builtin_scene(const std::string& name, Scene& out);

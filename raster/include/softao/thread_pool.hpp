@@ -40,7 +40,7 @@ class ThreadPool {
   std::condition_variable done_;
   const std::function<void(std::size_t, int)>* job_ = nullptr;
   std::size_t job_count_ = 0;
-  std::size_t next_index_ = 0;   // guarded by an atomic_ref in run_indices
+  std::size_t next_index_ = 0;  // guarded by an atomic_ref in run_indices
   unsigned generation_ = 0;
   int busy_workers_ = 0;
   bool stopping_ = false;

@@ -29,10 +29,10 @@ struct BakeSettings {
 using BakeProgress = std::function<void(std::uint64_t done, std::uint64_t total)>;
 
 struct BakeInfo {
-  std::uint64_t vertices = 0;       // vertices baked (over instances)
-  std::uint64_t rays = 0;           // hemisphere rays cast
-  std::uint64_t isolated = 0;       // vertices no triangle uses (given k_A = 1, no rays)
-  double build_ms = 0.0;            // BVH build
+  std::uint64_t vertices = 0;  // vertices baked (over instances)
+  std::uint64_t rays = 0;      // hemisphere rays cast
+  std::uint64_t isolated = 0;  // vertices no triangle uses (given k_A = 1, no rays)
+  double build_ms = 0.0;       // BVH build
 };
 
 // Bakes `scene` (which must validate) into `out`: out.instances[i] draws out.meshes[i], the
