@@ -28,6 +28,7 @@ endfunction()
 
 softao_add_test(test_raster "raster;threads" test_raster.cpp)
 softao_add_test(test_threads "threads" test_threads.cpp)
+softao_add_test(test_camera "camera" test_camera.cpp)
 softao_add_test(test_metrics "ao" test_metrics.cpp)
 # test_metrics also runs `softao compare` on PFMs it writes.
 target_compile_definitions(test_metrics PRIVATE SOFTAO_CLI_PATH="$<TARGET_FILE:softao>")

@@ -53,7 +53,31 @@ std::string Camera::to_flags() const {
          shortest(zfar);
 }
 
+// The projection runs in single precision: a field of view or clip distance that float cannot
+// hold is refused here rather than producing a silent zero or infinity downstream.
+static Status validate_projection(double fov_y_deg, double znear, double zfar) {
+  if (!(fov_y_deg >= kMinFovDeg && fov_y_deg < 180.0)) {
+    return Status::error("--fov: " + shortest(fov_y_deg) + " is not in [" + shortest(kMinFovDeg) +
+                         ", 180)");
+  }
+  if (!(znear > 0.0) || !std::isfinite(znear)) {
+    return Status::error("--near: " + shortest(znear) + " must be a positive finite distance");
+  }
+  if (!(static_cast<float>(znear) >= std::numeric_limits<float>::min())) {
+    return Status::error("--near: " + shortest(znear) + " is too small for single precision");
+  }
+  if (!(zfar > znear) || !std::isfinite(zfar)) {
+    return Status::error("--far: " + shortest(zfar) + " must be finite and greater than --near " +
+                         shortest(znear));
+  }
+  if (!(static_cast<float>(zfar) <= std::numeric_limits<float>::max())) {
+    return Status::error("--far: " + shortest(zfar) + " is too large for single precision");
+  }
+  return {};
+}
+
 Status Camera::validate() const {
+  if (Status s = validate_projection(fov_y_deg, znear, zfar); !s) return s;
   if (!finite3(eye)) return Status::error("--eye: not a finite point");
   if (!finite3(target)) return Status::error("--target: not a finite point");
   if (!finite3(up)) return Status::error("--up: not a finite vector");
@@ -66,16 +90,7 @@ Status Camera::validate() const {
   if (!(up_length > 0.0)) return Status::error("--up: the zero vector has no direction");
   const double sine = glm::length(glm::cross(forward / length, up / up_length));
   if (!(sine > 1e-9)) return Status::error("--up: parallel to the view direction");
-  if (!(fov_y_deg > 0.0 && fov_y_deg < 180.0)) {
-    return Status::error("--fov: " + shortest(fov_y_deg) + " is not in (0, 180)");
-  }
-  if (!(znear > 0.0) || !std::isfinite(znear)) {
-    return Status::error("--near: " + shortest(znear) + " must be a positive finite distance");
-  }
-  if (!(zfar > znear) || !std::isfinite(zfar)) {
-    return Status::error("--far: " + shortest(zfar) + " must be finite and greater than --near " +
-                         shortest(znear));
-  }
+
   return {};
 }
 
@@ -110,6 +125,9 @@ Status resolve_camera(const Scene& scene, const Bounds& scene_bounds, const Came
     camera.up = glm::dvec3(0, 1, 0);
   }
   if (request.fov_y_deg) camera.fov_y_deg = *request.fov_y_deg;
+  if (!(camera.fov_y_deg >= kMinFovDeg && camera.fov_y_deg < 180.0)) {
+    return validate_projection(camera.fov_y_deg, 1.0, 2.0);  // names --fov
+  }
   if (request.up) camera.up = *request.up;
   if (request.target) camera.target = *request.target;
   if (!request.scene_camera) {

@@ -11,6 +11,10 @@
 
 namespace softao {
 
+// Smallest vertical field of view accepted, in degrees: below it the float projection's
+// scale (1 / tan) loses the precision the snapping needs.
+inline constexpr double kMinFovDeg = 1e-3;
+
 struct Camera {
   glm::dvec3 eye{0.0, 0.0, 1.0};
   glm::dvec3 target{0.0};
