@@ -12,35 +12,22 @@
 
 #include <glm/glm.hpp>
 
+#include "embree_world_internal.hpp"
 #include "softao/raytrace.hpp"
 
 namespace softao {
 namespace {
 
+// Sampling helpers shared with the vertex baker (embree_world.cpp).
+using vertex_ao_detail::cosine_direction_local;
+using vertex_ao_detail::mix64;
+using vertex_ao_detail::radical_inverse_base2;
+using vertex_ao_detail::tangent_basis;
+using vertex_ao_detail::to_unit;
+
 constexpr int kMaxSamples = 1 << 16;
 
 // ---- sample sequence ----------------------------------------------------------------------
-
-// splitmix64 finaliser: a well-mixed 64-bit hash of the pixel index.
-std::uint64_t mix64(std::uint64_t value) {
-  value += 0x9E3779B97F4A7C15ull;
-  value = (value ^ (value >> 30)) * 0xBF58476D1CE4E5B9ull;
-  value = (value ^ (value >> 27)) * 0x94D049BB133111EBull;
-  return value ^ (value >> 31);
-}
-
-double to_unit(std::uint64_t bits) {  // top 53 bits -> [0, 1)
-  return static_cast<double>(bits >> 11) * 0x1.0p-53;
-}
-
-double radical_inverse_base2(std::uint32_t index) {
-  index = (index << 16) | (index >> 16);
-  index = ((index & 0x00FF00FFu) << 8) | ((index & 0xFF00FF00u) >> 8);
-  index = ((index & 0x0F0F0F0Fu) << 4) | ((index & 0xF0F0F0F0u) >> 4);
-  index = ((index & 0x33333333u) << 2) | ((index & 0xCCCCCCCCu) >> 2);
-  index = ((index & 0x55555555u) << 1) | ((index & 0xAAAAAAAAu) >> 1);
-  return static_cast<double>(index) * 0x1.0p-32;
-}
 
 double wrap_unit(double value) {
   return value >= 1.0 ? value - 1.0 : value;
@@ -64,35 +51,6 @@ struct PixelSequence {
     return {wrap_unit(u + shift_u), wrap_unit(v + shift_v)};
   }
 };
-
-// Shirley-Chiu concentric map of the unit square to the unit disk (keeps strata compact), then
-// Malley's method: lifting the disk to the hemisphere gives a cosine-weighted direction.
-glm::dvec3 cosine_direction_local(const glm::dvec2& square) {
-  const double a = 2.0 * square.x - 1.0;
-  const double b = 2.0 * square.y - 1.0;
-  double radius = 0.0;
-  double angle = 0.0;
-  constexpr double kQuarterPi = 0.78539816339744830962;
-  if (a * a > b * b) {
-    radius = a;
-    angle = kQuarterPi * (b / a);
-  } else if (b != 0.0) {
-    radius = b;
-    angle = 2.0 * kQuarterPi - kQuarterPi * (a / b);
-  }
-  const double x = radius * std::cos(angle);
-  const double y = radius * std::sin(angle);
-  return {x, y, std::sqrt(std::max(0.0, 1.0 - x * x - y * y))};
-}
-
-// Orthonormal basis around a unit normal (Duff et al. 2017, branchless, no singularity).
-void tangent_basis(const glm::dvec3& n, glm::dvec3& t1, glm::dvec3& t2) {
-  const double sign = std::copysign(1.0, n.z);
-  const double a = -1.0 / (sign + n.z);
-  const double b = n.x * n.y * a;
-  t1 = {1.0 + sign * n.x * n.x * a, sign * b, -sign * n.x};
-  t2 = {b, sign + n.y * n.y * a, -n.y};
-}
 
 // ---- Embree handles -----------------------------------------------------------------------
 
