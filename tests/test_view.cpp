@@ -433,21 +433,31 @@ std::string fresh(const std::string& name) {
 }
 
 TEST_CASE("view: bad flags are one-line usage errors, before any window", "[view]") {
+  // Without SDL2 every `view` call is the one-line "no SDL2 in this build" error instead, so
+  // only the flag names are checked when the viewer is built.
+#ifdef SOFTAO_VIEW_HAVE_SDL2
+  const bool names_flag = true;
+#else
+  const bool names_flag = false;
+#endif
   Run run = run_cli("", "view --frames 0");
   CHECK(run.exit_code == 2);
   CHECK(is_one_error_line(run.err));
   run = run_cli("", "view builtin:cornell --screenshot shot.jpg");
   CHECK(run.exit_code == 2);
-  CHECK(run.err.find("--screenshot") != std::string::npos);
+  CHECK(is_one_error_line(run.err));
+  if (names_flag) CHECK(run.err.find("--screenshot") != std::string::npos);
   run = run_cli("", "view builtin:cornell -o out.ppm");
   CHECK(run.exit_code == 2);
   CHECK(is_one_error_line(run.err));
   run = run_cli("", "view builtin:cornell --keys wasd");  // --keys needs --frames
   CHECK(run.exit_code == 2);
-  CHECK(run.err.find("--keys") != std::string::npos);
+  CHECK(is_one_error_line(run.err));
+  if (names_flag) CHECK(run.err.find("--keys") != std::string::npos);
   run = run_cli("", "view builtin:cornell --fov 200");
   CHECK(run.exit_code == 2);
-  CHECK(run.err.find("--fov") != std::string::npos);
+  CHECK(is_one_error_line(run.err));
+  if (names_flag) CHECK(run.err.find("--fov") != std::string::npos);
 }
 
 #ifdef SOFTAO_VIEW_HAVE_SDL2
