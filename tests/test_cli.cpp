@@ -19,43 +19,12 @@ namespace {
 using softao::test::file_exists;
 using softao::test::temp_path;
 
-struct Run {
-  int exit_code = -1;
-  std::string out;
-  std::string err;
-};
-
-std::string read_text(const std::string& path) {
-  std::ifstream file(path, std::ios::binary);
-  std::ostringstream text;
-  text << file.rdbuf();
-  return text.str();
-}
-
-std::string quote(const std::string& text) {
-  std::string quoted = "'";
-  for (const char c : text) {
-    if (c == '\'')
-      quoted += "'\\''";
-    else
-      quoted += c;
-  }
-  return quoted + "'";
-}
+using softao::test::is_one_error_line;
+using softao::test::read_text;
+using Run = softao::test::CommandRun;
 
 Run softao_cli(const std::string& args) {
-  static int counter = 0;
-  const std::string base = temp_path("cli_run_" + std::to_string(counter++));
-  const std::string command = quote(SOFTAO_CLI_PATH) + " " + args + " >" + quote(base + ".out") +
-                              " 2>" + quote(base + ".err");
-  const int status = std::system(command.c_str());
-  Run run;
-  run.exit_code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
-  run.out = read_text(base + ".out");
-  run.err = read_text(base + ".err");
-  std::filesystem::remove(base + ".out");
-  std::filesystem::remove(base + ".err");
-  return run;
+  return softao::test::run_command(SOFTAO_CLI_PATH, args, "cli");
 }
 
 // A fresh path (any old file removed) in the scratch folder.
@@ -63,10 +32,6 @@ std::string fresh(const std::string& name) {
   const std::string path = temp_path(name);
   std::filesystem::remove(path);
   return path;
-}
-
-bool is_one_error_line(const std::string& err) {
-  return err.rfind("softao: ", 0) == 0 && err.find('\n') == err.size() - 1;
 }
 
 bool has_key(const std::string& json, const std::string& key) {

@@ -386,44 +386,13 @@ void check_refusal(const Status& status, const Scene& scene, const std::string& 
 // ---------------------------------------------------------------------------------------------
 // Running the `softao` binary
 
-struct Run {
-  int exit_code = -1;
-  std::string err;
-};
-
-std::string read_text(const std::string& path) {
-  std::ifstream file(path, std::ios::binary);
-  std::ostringstream text;
-  text << file.rdbuf();
-  return text.str();
-}
-
-std::string quote(const std::string& text) {
-  std::string quoted = "'";
-  for (const char c : text) {
-    if (c == '\'')
-      quoted += "'\\''";
-    else
-      quoted += c;
-  }
-  return quoted + "'";
-}
+using softao::test::is_one_error_line;
+using softao::test::read_text;
+const auto quote = softao::test::shell_quote;
+using Run = softao::test::CommandRun;
 
 Run softao_cli(const std::string& args) {
-  static int counter = 0;
-  const std::string base = temp_path("hostile_run_" + std::to_string(counter++));
-  const std::string command =
-      quote(SOFTAO_CLI_PATH) + " " + args + " >/dev/null 2>" + quote(base + ".err");
-  const int status = std::system(command.c_str());
-  Run run;
-  run.exit_code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;  // a signal is never a clean exit
-  run.err = read_text(base + ".err");
-  std::filesystem::remove(base + ".err");
-  return run;
-}
-
-bool is_one_error_line(const std::string& err) {
-  return err.rfind("softao: ", 0) == 0 && err.find('\n') == err.size() - 1;
+  return softao::test::run_command(SOFTAO_CLI_PATH, args, "hostile");
 }
 
 // `softao render FILE` with every output requested: must fail cleanly and write nothing.

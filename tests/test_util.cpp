@@ -1,7 +1,14 @@
 #include "test_util.hpp"
 
+#include <sys/wait.h>
+
+#include <sys/wait.h>
+
 #include <catch2/catch.hpp>
+#include <cstdlib>
 #include <filesystem>
+#include <fstream>
+#include <sstream>
 
 namespace softao::test {
 
@@ -22,6 +29,45 @@ std::string temp_path(const std::string& name) {
 
 bool file_exists(const std::string& path) {
   return std::filesystem::exists(path);
+}
+
+std::string read_text(const std::string& path) {
+  std::ifstream file(path, std::ios::binary);
+  std::ostringstream text;
+  text << file.rdbuf();
+  return text.str();
+}
+
+std::string shell_quote(const std::string& text) {
+  std::string quoted = "'";
+  for (const char c : text) {
+    if (c == '\'') {
+      quoted += "'\\''";
+    } else {
+      quoted += c;
+    }
+  }
+  return quoted + "'";
+}
+
+CommandRun run_command(const std::string& executable, const std::string& args,
+                       const std::string& tag) {
+  static int counter = 0;
+  const std::string base = temp_path(tag + "_run_" + std::to_string(counter++));
+  const std::string command = shell_quote(executable) + " " + args + " >" +
+                              shell_quote(base + ".out") + " 2>" + shell_quote(base + ".err");
+  const int status = std::system(command.c_str());
+  CommandRun run;
+  run.exit_code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
+  run.out = read_text(base + ".out");
+  run.err = read_text(base + ".err");
+  std::filesystem::remove(base + ".out");
+  std::filesystem::remove(base + ".err");
+  return run;
+}
+
+bool is_one_error_line(const std::string& err) {
+  return err.rfind("softao: ", 0) == 0 && err.find('\n') == err.size() - 1;
 }
 
 }  // namespace softao::test

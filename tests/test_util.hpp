@@ -13,4 +13,21 @@ std::unique_ptr<Context> make_context(int threads, SimdRequest simd = SimdReques
 std::string temp_path(const std::string& name);
 bool file_exists(const std::string& path);
 
+// Exit status and captured output of one run of a command line.
+struct CommandRun {
+  int exit_code = -1;  // -1 when killed by a signal: never a clean exit
+  std::string out;
+  std::string err;
+};
+// The whole file as bytes ("" when missing).
+std::string read_text(const std::string& path);
+// Single-quoted for /bin/sh.
+std::string shell_quote(const std::string& text);
+// Runs `executable args` through the shell, capturing stdout and stderr via scratch files
+// named after `tag`.
+CommandRun run_command(const std::string& executable, const std::string& args,
+                       const std::string& tag);
+// True for exactly one line that starts with "softao: " (the contract's error form).
+bool is_one_error_line(const std::string& err);
+
 }  // namespace softao::test
