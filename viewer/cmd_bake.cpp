@@ -52,19 +52,6 @@ std::string lower(std::string text) {
   return text;
 }
 
-// Takes the value of args[i] ("--flag=value" or the next argument).
-std::optional<std::string> take_value(const Args& args, std::size_t& i, const FlagToken& token,
-                                      std::string& value) {
-  if (token.value) {
-    value = std::string(*token.value);
-  } else if (i + 1 < args.size()) {
-    value = args[++i];
-  } else {
-    return std::string(token.name) + ": missing value";
-  }
-  return std::nullopt;
-}
-
 std::optional<std::string> parse_samples(const std::string& text, int& out) {
   std::size_t used = 0;
   long value = 0;
@@ -90,10 +77,10 @@ std::optional<std::string> parse(const Args& args, BakeOptions& options) {
     } else if (token.name == "--quiet" || token.name == "-q") {
       options.quiet = true;
     } else if (token.name == "--out" || token.name == "-o") {
-      if (auto error = take_value(args, i, token, options.out)) return error;
+      if (auto error = take_flag_value(args, i, token, options.out)) return error;
     } else if (token.name == "--samples") {
       std::string value;
-      if (auto error = take_value(args, i, token, value)) return error;
+      if (auto error = take_flag_value(args, i, token, value)) return error;
       if (auto error = parse_samples(value, options.samples)) return error;
     } else if (token.name == "--radius" || token.name == "--threads" || token.name == "--simd") {
       std::optional<ParseError> error;

@@ -80,18 +80,6 @@ struct SweepSetting {
 
 // ---- parsing -------------------------------------------------------------------------------
 
-std::optional<std::string> take_value(const Args& args, std::size_t& i, const FlagToken& token,
-                                      std::string& value) {
-  if (token.value) {
-    value = std::string(*token.value);
-  } else if (i + 1 < args.size()) {
-    value = args[++i];
-  } else {
-    return std::string(token.name) + ": missing value";
-  }
-  return std::nullopt;
-}
-
 std::optional<std::string> parse_int(std::string_view flag, const std::string& text, int lo, int hi,
                                      int& out) {
   std::size_t used = 0;
@@ -163,21 +151,21 @@ std::optional<std::string> parse(const Args& args, SweepOptions& options) {
     } else if (token.name == "--quiet" || token.name == "-q") {
       options.quiet = true;
     } else if (token.name == "--out-dir") {
-      if (auto e = take_value(args, i, token, options.out_dir)) return e;
+      if (auto e = take_flag_value(args, i, token, options.out_dir)) return e;
       if (options.out_dir.empty()) return std::string("--out-dir: empty folder name");
     } else if (token.name == "--repeat") {
-      if (auto e = take_value(args, i, token, value)) return e;
+      if (auto e = take_flag_value(args, i, token, value)) return e;
       if (auto e = parse_int("--repeat", value, 1, kMaxRepeat, options.repeat)) return e;
     } else if (token.name == "--max-seconds") {
-      if (auto e = take_value(args, i, token, value)) return e;
+      if (auto e = take_flag_value(args, i, token, value)) return e;
       if (auto e = parse_seconds(value, options.max_seconds)) return e;
     } else if (token.name == "--reference-samples") {
-      if (auto e = take_value(args, i, token, value)) return e;
+      if (auto e = take_flag_value(args, i, token, value)) return e;
       if (auto e = parse_int("--reference-samples", value, 1, 65536, options.reference_samples)) {
         return e;
       }
     } else if (token.name == "--modes") {
-      if (auto e = take_value(args, i, token, value)) return e;
+      if (auto e = take_flag_value(args, i, token, value)) return e;
       if (auto e = parse_modes(value, options.modes)) return e;
     } else if (arg.size() > 1 && arg[0] == '-') {
       if (auto e = reject_render_flag(token.name)) return e;

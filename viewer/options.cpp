@@ -439,6 +439,18 @@ FlagToken split_flag(std::string_view arg) {
   return {arg.substr(0, equals), arg.substr(equals + 1)};
 }
 
+std::optional<std::string> take_flag_value(const std::vector<std::string>& args, std::size_t& index,
+                                           const FlagToken& token, std::string& value) {
+  if (token.value) {
+    value = std::string(*token.value);
+  } else if (index + 1 < args.size()) {
+    value = args[++index];
+  } else {
+    return std::string(token.name) + ": missing value";
+  }
+  return std::nullopt;
+}
+
 bool consume_render_flag(const std::vector<std::string>& args, std::size_t& index,
                          RenderOptions& options, std::optional<ParseError>& error) {
   const FlagToken token = split_flag(args[index]);

@@ -74,6 +74,11 @@ struct FlagToken {
 };
 FlagToken split_flag(std::string_view arg);
 
+// The value of the flag at args[index]: its "=value", else the next argument (advancing index).
+// Returns the one-line error "FLAG: missing value" when there is none.
+std::optional<std::string> take_flag_value(const std::vector<std::string>& args, std::size_t& index,
+                                           const FlagToken& token, std::string& value);
+
 // Tries to consume the render flag at args[index] (with its value, from "=value" or the next
 // argument). Returns false when args[index] is not a render flag, leaving index alone; on
 // success advances index past what it consumed. Errors name the flag and value.
