@@ -309,18 +309,7 @@ bool EmbreeAo::find_surface(const glm::dvec3& eye, const glm::dvec3& direction, 
                             SurfacePoint& out) const {
   RTCIntersectContext context;
   rtcInitIntersectContext(&context);
-  RTCRayHit query{};
-  query.ray.org_x = static_cast<float>(eye.x);
-  query.ray.org_y = static_cast<float>(eye.y);
-  query.ray.org_z = static_cast<float>(eye.z);
-  query.ray.dir_x = static_cast<float>(direction.x);
-  query.ray.dir_y = static_cast<float>(direction.y);
-  query.ray.dir_z = static_cast<float>(direction.z);
-  query.ray.tnear = static_cast<float>(near_t);
-  query.ray.tfar = std::numeric_limits<float>::infinity();
-  query.ray.mask = 0xFFFFFFFFu;
-  query.hit.geomID = RTC_INVALID_GEOMETRY_ID;
-  query.hit.instID[0] = RTC_INVALID_GEOMETRY_ID;
+  RTCRayHit query = vertex_ao_detail::primary_ray(eye, direction, near_t);
   rtcIntersect1(scene_.scene, &context, &query);
   if (query.hit.geomID == RTC_INVALID_GEOMETRY_ID) return false;
 
