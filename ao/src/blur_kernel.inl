@@ -22,16 +22,16 @@ constexpr float kCutoff = 64.0f;
 enum Mode { kGaussian, kBilateral, kBilateralSharp };
 
 // Eight floats row[start .. start+7]; lanes outside [0, width) read as 0 (= background depth).
-inline f32x8 load_span(const float* row, int start, int width) {
+inline vfloat load_span(const float* row, int start, int width) {
   if (start >= 0 && start + kLanes <= width) return load(row + start);
-  const i32x8 index = iota_i() + splat_i(start);
-  const m8 inside = ge_zero(index) & (index < splat_i(width));
+  const vint index = iota_i() + splat_i(start);
+  const vmask inside = ge_zero(index) & (index < splat_i(width));
   return gather(row, index, inside);
 }
 
 // Contiguous load where the caller knows the span is inside the row.
 template <bool kInterior>
-inline f32x8 fetch(const float* row, int start, int width) {
+inline vfloat fetch(const float* row, int start, int width) {
   if constexpr (kInterior) {
     static_cast<void>(width);
     return load(row + start);
@@ -43,39 +43,39 @@ inline f32x8 fetch(const float* row, int start, int width) {
 // 2^-y for y in [0, kCutoff], branch-free, from +, *, round and exponent bits only (Cephes
 // exp2f polynomial on [-0.5, 0.5], relative error ~2e-7), so both SIMD paths round identically;
 // 2^-0 is exactly 1.
-inline f32x8 exp2_negative(f32x8 y) {
-  const f32x8 n = round(y);
-  const f32x8 f = n - y;  // in [-0.5, 0.5]
-  f32x8 poly = splat(1.535336188319500e-4f);
+inline vfloat exp2_negative(vfloat y) {
+  const vfloat n = round(y);
+  const vfloat f = n - y;  // in [-0.5, 0.5]
+  vfloat poly = splat(1.535336188319500e-4f);
   poly = poly * f + splat(1.339887440266574e-3f);
   poly = poly * f + splat(9.618437357674640e-3f);
   poly = poly * f + splat(5.550332471162809e-2f);
   poly = poly * f + splat(2.402264791363012e-1f);
   poly = poly * f + splat(6.931472028550421e-1f);
   poly = poly * f + splat(1.0f);
-  const f32x8 two_to_minus_n = bitcast_f(shl(splat_i(127) - to_int_trunc(n), 23));
+  const vfloat two_to_minus_n = bitcast_f(shl(splat_i(127) - to_int_trunc(n), 23));
   return poly * two_to_minus_n;
 }
 
 struct Accumulator {
-  f32x8 sum;
-  f32x8 weight_sum;
+  vfloat sum;
+  vfloat weight_sum;
 };
 
 // The centre tap of a group: foreground lanes, depth (1 for background lanes) and the depth
 // scale sqrt(sharpness * log2 e) / z_c, computed once per pixel.
 struct Centre {
-  m8 foreground;
-  f32x8 depth;
-  f32x8 depth_scale;
-  f32x8 ao;
+  vmask foreground;
+  vfloat depth;
+  vfloat depth_scale;
+  vfloat ao;
 };
 
 template <bool kInterior>
 inline Centre load_centre(const KernelParams& p, const float* in_row, const float* depth_row,
                           int x0) {
   Centre c;
-  const f32x8 depth = fetch<kInterior>(depth_row, x0, p.width);
+  const vfloat depth = fetch<kInterior>(depth_row, x0, p.width);
   c.foreground = is_finite(depth) & (depth > splat(0.0f));
   c.depth = select(c.foreground, depth, splat(1.0f));
   c.depth_scale = splat(p.depth_scale) / c.depth;
@@ -86,14 +86,14 @@ inline Centre load_centre(const KernelParams& p, const float* in_row, const floa
 // One tap for all lanes. A tap is foreground iff 0 < z_i < inf (NaN fails z_i > 0); in the
 // bilateral case +inf gives y = inf and fails y < kCutoff, so one compare covers both.
 template <int kMode>
-inline void add_tap(Accumulator& acc, const Centre& c, f32x8 spatial, f32x8 tap_ao,
-                    f32x8 tap_depth) {
-  const f32x8 zero = splat(0.0f);
-  f32x8 weight;
-  m8 valid;
+inline void add_tap(Accumulator& acc, const Centre& c, vfloat spatial, vfloat tap_ao,
+                    vfloat tap_depth) {
+  const vfloat zero = splat(0.0f);
+  vfloat weight;
+  vmask valid;
   if constexpr (kMode != kGaussian) {
-    const f32x8 q = (tap_depth - c.depth) * c.depth_scale;
-    const f32x8 y = q * q;
+    const vfloat q = (tap_depth - c.depth) * c.depth_scale;
+    const vfloat y = q * q;
     valid = y < splat(kCutoff);
     if constexpr (kMode == kBilateral) valid = valid & (tap_depth > zero);
     weight = spatial * exp2_negative(min(y, splat(kCutoff)));  // min: NaN lanes -> kCutoff
@@ -107,8 +107,8 @@ inline void add_tap(Accumulator& acc, const Centre& c, f32x8 spatial, f32x8 tap_
   acc.weight_sum = acc.weight_sum + weight;
 }
 
-inline void store_group(float* out_row, int x0, int width, const Centre& c, f32x8 blurred) {
-  const f32x8 result = select(c.foreground, blurred, c.ao);
+inline void store_group(float* out_row, int x0, int width, const Centre& c, vfloat blurred) {
+  const vfloat result = select(c.foreground, blurred, c.ao);
   const int count = width - x0 < kLanes ? width - x0 : kLanes;
   if (count == kLanes) {
     store(out_row + x0, result);
@@ -128,7 +128,7 @@ inline void blur_group_x(const KernelParams& p, const float* in_row, const float
   }
   Accumulator acc{c.ao, splat(1.0f)};  // centre weight 1 (spatial 1, depth term 1)
   for (int i = 1; i <= p.radius; ++i) {
-    const f32x8 spatial = splat(p.spatial[i]);
+    const vfloat spatial = splat(p.spatial[i]);
     add_tap<kMode>(acc, c, spatial, fetch<kInterior>(in_row, x0 - i, p.width),
                    fetch<kInterior>(depth_row, x0 - i, p.width));
     add_tap<kMode>(acc, c, spatial, fetch<kInterior>(in_row, x0 + i, p.width),
@@ -172,7 +172,7 @@ inline void blur_group_y(const KernelParams& p, const float* in, float* out, int
   const int down = p.height - 1 - y < p.radius ? p.height - 1 - y : p.radius;
   Accumulator acc{c.ao, splat(1.0f)};
   for (int i = 1; i <= p.radius; ++i) {
-    const f32x8 spatial = splat(p.spatial[i]);
+    const vfloat spatial = splat(p.spatial[i]);
     if (i <= up) {
       const std::size_t tap = row - static_cast<std::size_t>(i) * width;
       add_tap<kMode>(acc, c, spatial, fetch<kInterior>(in + tap, x0, p.width),

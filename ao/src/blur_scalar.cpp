@@ -2,7 +2,7 @@
 #include <cstddef>
 
 #include "blur_internal.hpp"
-#include "vec8_scalar.hpp"
+#include "simd_scalar.hpp"
 
 namespace softao::blur_scalar {
 using namespace simd_scalar;

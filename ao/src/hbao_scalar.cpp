@@ -2,7 +2,7 @@
 #include <cstddef>
 
 #include "hbao_internal.hpp"
-#include "vec8_scalar.hpp"
+#include "simd_scalar.hpp"
 
 namespace softao::hbao_scalar {
 using namespace simd_scalar;

@@ -2,7 +2,7 @@
 #include <cstddef>
 
 #include "ssao_internal.hpp"
-#include "vec8_avx2.hpp"
+#include "simd_avx2.hpp"
 
 namespace softao::ssao_avx2 {
 using namespace simd_avx2;

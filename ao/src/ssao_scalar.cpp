@@ -2,7 +2,7 @@
 #include <cstddef>
 
 #include "ssao_internal.hpp"
-#include "vec8_scalar.hpp"
+#include "simd_scalar.hpp"
 
 namespace softao::ssao_scalar {
 using namespace simd_scalar;

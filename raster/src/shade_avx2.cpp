@@ -3,7 +3,7 @@
 #include <cstring>
 
 #include "shade_internal.hpp"
-#include "vec8_avx2.hpp"
+#include "simd_avx2.hpp"
 
 namespace softao::shade_avx2 {
 using namespace simd_avx2;

@@ -11,11 +11,11 @@ using shade_detail::KernelParams;
 
 // 2^y for y in [-126, 126] (clamped), from +, *, round and exponent bits (Cephes exp2f
 // polynomial, relative error ~2e-7).
-inline f32x8 exp2_clamped(f32x8 y) {
+inline vfloat exp2_clamped(vfloat y) {
   y = min(max(y, splat(-126.0f)), splat(126.0f));
-  const f32x8 n = round(y);
-  const f32x8 f = y - n;  // in [-0.5, 0.5]
-  f32x8 poly = splat(1.535336188319500e-4f);
+  const vfloat n = round(y);
+  const vfloat f = y - n;  // in [-0.5, 0.5]
+  vfloat poly = splat(1.535336188319500e-4f);
   poly = poly * f + splat(1.339887440266574e-3f);
   poly = poly * f + splat(9.618437357674640e-3f);
   poly = poly * f + splat(5.550332471162809e-2f);
@@ -26,16 +26,16 @@ inline f32x8 exp2_clamped(f32x8 y) {
 }
 
 // log2(x) for normal positive x (Cephes logf polynomial, mantissa in [sqrt(1/2), sqrt(2))).
-inline f32x8 log2_positive(f32x8 x) {
-  const i32x8 bits = bitcast_i(x);
-  i32x8 exponent = shr_logical(bits, 23) - splat_i(127);
-  f32x8 m = bitcast_f((bits & splat_i(0x007FFFFF)) | splat_i(0x3F800000));  // [1, 2)
-  const m8 high = m > splat(1.41421356f);
+inline vfloat log2_positive(vfloat x) {
+  const vint bits = bitcast_i(x);
+  vint exponent = shr_logical(bits, 23) - splat_i(127);
+  vfloat m = bitcast_f((bits & splat_i(0x007FFFFF)) | splat_i(0x3F800000));  // [1, 2)
+  const vmask high = m > splat(1.41421356f);
   m = select(high, m * splat(0.5f), m);
   exponent = select(high, exponent + splat_i(1), exponent);
-  const f32x8 t = m - splat(1.0f);
-  const f32x8 t2 = t * t;
-  f32x8 poly = splat(7.0376836292e-2f);
+  const vfloat t = m - splat(1.0f);
+  const vfloat t2 = t * t;
+  vfloat poly = splat(7.0376836292e-2f);
   poly = poly * t + splat(-1.1514610310e-1f);
   poly = poly * t + splat(1.1676998740e-1f);
   poly = poly * t + splat(-1.2420140846e-1f);
@@ -44,30 +44,30 @@ inline f32x8 log2_positive(f32x8 x) {
   poly = poly * t + splat(2.0000714765e-1f);
   poly = poly * t + splat(-2.4999993993e-1f);
   poly = poly * t + splat(3.3333331174e-1f);
-  const f32x8 ln_m = t + (poly * t * t2 - splat(0.5f) * t2);
+  const vfloat ln_m = t + (poly * t * t2 - splat(0.5f) * t2);
   return ln_m * splat(1.44269504088896341f) + to_float(exponent);
 }
 
 // x^shininess for x in [0, 1]: repeated squaring for integer exponents (the default 32 is five
 // squarings), exp2(s log2 x) otherwise; 0^s = 0 for s > 0, x^0 = 1.
-inline f32x8 power(const KernelParams& p, f32x8 x) {
+inline vfloat power(const KernelParams& p, vfloat x) {
   if (p.shininess_integer >= 0) {
-    f32x8 result = splat(1.0f);
-    f32x8 square = x;
+    vfloat result = splat(1.0f);
+    vfloat square = x;
     for (int e = p.shininess_integer; e != 0; e >>= 1) {
       if (e & 1) result = result * square;
       if (e > 1) square = square * square;
     }
     return result;
   }
-  const m8 normal = x >= splat(1.17549435e-38f);
-  const f32x8 safe = select(normal, x, splat(1.0f));
+  const vmask normal = x >= splat(1.17549435e-38f);
+  const vfloat safe = select(normal, x, splat(1.0f));
   return select(normal, exp2_clamped(splat(p.shininess) * log2_positive(safe)), splat(0.0f));
 }
 
 // Table index for a linear channel value: round(clamp(c, 0, 1) * 4096); NaN -> 0.
-inline i32x8 srgb_index(f32x8 c) {
-  const f32x8 clamped = min(max(c, splat(0.0f)), splat(1.0f));  // max(NaN, 0) = 0
+inline vint srgb_index(vfloat c) {
+  const vfloat clamped = min(max(c, splat(0.0f)), splat(1.0f));  // max(NaN, 0) = 0
   return to_int_trunc(clamped * splat(static_cast<float>(shade_detail::kSrgbTableSize)) +
                       splat(0.5f));
 }
@@ -82,41 +82,41 @@ struct GroupInput {
 };
 
 // Packed r | g << 8 | b << 16 sRGB of 8 pixels starting at column x0.
-inline i32x8 shade_group(const KernelParams& p, const GroupInput& in, int x0, float ray_y) {
-  const i32x8 material = load_u16(in.material);
-  const m8 lit = material < splat_i(p.material_count);
-  const f32x8 nx = load(in.nx), ny = load(in.ny), nz = load(in.nz);
-  const f32x8 lx = splat(p.light[0]), ly = splat(p.light[1]), lz = splat(p.light[2]);
+inline vint shade_group(const KernelParams& p, const GroupInput& in, int x0, float ray_y) {
+  const vint material = load_u16(in.material);
+  const vmask lit = material < splat_i(p.material_count);
+  const vfloat nx = load(in.nx), ny = load(in.ny), nz = load(in.nz);
+  const vfloat lx = splat(p.light[0]), ly = splat(p.light[1]), lz = splat(p.light[2]);
 
   // The view vector v = -normalize(ray), then the half vector's direction l + v.
-  const f32x8 rx =
+  const vfloat rx =
       ((iota_f() + splat(static_cast<float>(x0) + 0.5f)) * splat(p.inv_w) - splat(1.0f)) *
       splat(p.sx);
-  const f32x8 ry = splat(ray_y);
-  const f32x8 inv_len = splat(1.0f) / sqrt(rx * rx + ry * ry + splat(1.0f));
-  const f32x8 hx = lx - rx * inv_len, hy = ly - ry * inv_len, hz = lz + inv_len;
-  const f32x8 n_dot_h =
+  const vfloat ry = splat(ray_y);
+  const vfloat inv_len = splat(1.0f) / sqrt(rx * rx + ry * ry + splat(1.0f));
+  const vfloat hx = lx - rx * inv_len, hy = ly - ry * inv_len, hz = lz + inv_len;
+  const vfloat n_dot_h =
       (nx * hx + ny * hy + nz * hz) / sqrt(hx * hx + hy * hy + hz * hz);  // 0/0 -> NaN -> 0
-  const f32x8 diffuse = max(nx * lx + ny * ly + nz * lz, splat(0.0f));
-  const f32x8 highlight = splat(p.specular) * power(p, max(n_dot_h, splat(0.0f)));
-  const f32x8 specular = select(diffuse > splat(0.0f), highlight, splat(0.0f));
-  const f32x8 k_a = in.ao ? load(in.ao) : splat(1.0f);
+  const vfloat diffuse = max(nx * lx + ny * ly + nz * lz, splat(0.0f));
+  const vfloat highlight = splat(p.specular) * power(p, max(n_dot_h, splat(0.0f)));
+  const vfloat specular = select(diffuse > splat(0.0f), highlight, splat(0.0f));
+  const vfloat k_a = in.ao ? load(in.ao) : splat(1.0f);
 
-  const i32x8 id = select(lit, material, splat_i(0));
-  const f32x8 base[3] = {gather(p.base_r, id, lit), gather(p.base_g, id, lit),
+  const vint id = select(lit, material, splat_i(0));
+  const vfloat base[3] = {gather(p.base_r, id, lit), gather(p.base_g, id, lit),
                          gather(p.base_b, id, lit)};
-  i32x8 packed = splat_i(0);
+  vint packed = splat_i(0);
   for (int channel = 0; channel < 3; ++channel) {
-    const f32x8 light_color = splat(p.light_color[channel]);
-    const f32x8 colour = base[channel] * (splat(p.ambient[channel]) * k_a + light_color * diffuse) +
+    const vfloat light_color = splat(p.light_color[channel]);
+    const vfloat colour = base[channel] * (splat(p.ambient[channel]) * k_a + light_color * diffuse) +
                          light_color * specular;
-    const i32x8 encoded = gather_i(p.srgb, srgb_index(colour), mask_first(kLanes));
+    const vint encoded = gather_i(p.srgb, srgb_index(colour), mask_first(kLanes));
     packed = packed | shl(encoded, 8 * channel);
   }
   return select(lit, packed, splat_i(p.background));
 }
 
-void write_pixels(std::uint8_t* row, int x0, int count, i32x8 packed) {
+void write_pixels(std::uint8_t* row, int x0, int count, vint packed) {
   alignas(32) std::int32_t pixels[kLanes];
   store_i(pixels, packed);
   for (int k = 0; k < count; ++k) {

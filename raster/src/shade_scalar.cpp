@@ -3,7 +3,7 @@
 #include <cstring>
 
 #include "shade_internal.hpp"
-#include "vec8_scalar.hpp"
+#include "simd_scalar.hpp"
 
 namespace softao::shade_scalar {
 using namespace simd_scalar;

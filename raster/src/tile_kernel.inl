@@ -9,38 +9,38 @@
 // 8 vertices at a time: view = M·p, then clip-space outcodes, 1/w and snapped screen position.
 inline void transform_vertices(const float* positions, std::size_t count, const float* m,
                                const ScreenMapping& map, VertexBuffer& out, std::size_t out_begin) {
-  const i32x8 lane3 = iota_i() * splat_i(3);
+  const vint lane3 = iota_i() * splat_i(3);
   for (std::size_t i = 0; i < count; i += kLanes) {
     const int n =
         static_cast<int>(count - i < static_cast<std::size_t>(kLanes) ? count - i : kLanes);
-    const m8 active = mask_first(n);
+    const vmask active = mask_first(n);
     const float* base = positions + 3 * i;
-    const f32x8 px = gather(base, lane3, active);
-    const f32x8 py = gather(base + 1, lane3, active);
-    const f32x8 pz = gather(base + 2, lane3, active);
-    const f32x8 vx = splat(m[0]) * px + splat(m[1]) * py + splat(m[2]) * pz + splat(m[3]);
-    const f32x8 vy = splat(m[4]) * px + splat(m[5]) * py + splat(m[6]) * pz + splat(m[7]);
-    const f32x8 vz = splat(m[8]) * px + splat(m[9]) * py + splat(m[10]) * pz + splat(m[11]);
+    const vfloat px = gather(base, lane3, active);
+    const vfloat py = gather(base + 1, lane3, active);
+    const vfloat pz = gather(base + 2, lane3, active);
+    const vfloat vx = splat(m[0]) * px + splat(m[1]) * py + splat(m[2]) * pz + splat(m[3]);
+    const vfloat vy = splat(m[4]) * px + splat(m[5]) * py + splat(m[6]) * pz + splat(m[7]);
+    const vfloat vz = splat(m[8]) * px + splat(m[9]) * py + splat(m[10]) * pz + splat(m[11]);
 
-    const f32x8 w = splat(0.0f) - vz;
-    const f32x8 xc = splat(map.p00) * vx;
-    const f32x8 yc = splat(map.p11) * vy;
-    const m8 finite = is_finite(vx) & is_finite(vy) & is_finite(vz);
-    const m8 behind = w < splat(map.znear);
-    const f32x8 inv_w = splat(1.0f) / select(behind, splat(1.0f), w);
+    const vfloat w = splat(0.0f) - vz;
+    const vfloat xc = splat(map.p00) * vx;
+    const vfloat yc = splat(map.p11) * vy;
+    const vmask finite = is_finite(vx) & is_finite(vy) & is_finite(vz);
+    const vmask behind = w < splat(map.znear);
+    const vfloat inv_w = splat(1.0f) / select(behind, splat(1.0f), w);
     // Screen position in pixels, y down; clamped so the conversion below never overflows.
-    const f32x8 sx_px = (xc * inv_w) * splat(map.half_width) + splat(map.half_width);
-    const f32x8 sy_px = splat(map.half_height) - (yc * inv_w) * splat(map.half_height);
-    const m8 outside_guard =
+    const vfloat sx_px = (xc * inv_w) * splat(map.half_width) + splat(map.half_width);
+    const vfloat sy_px = splat(map.half_height) - (yc * inv_w) * splat(map.half_height);
+    const vmask outside_guard =
         !((sx_px >= splat(map.guard_min_x)) & (sx_px <= splat(map.guard_max_x)) &
           (sy_px >= splat(map.guard_min_y)) & (sy_px <= splat(map.guard_max_y)));
-    const f32x8 limit = splat(32000.0f * kSubpixel);
-    const f32x8 sx_sub =
+    const vfloat limit = splat(32000.0f * kSubpixel);
+    const vfloat sx_sub =
         min(max(round(sx_px * splat(float(kSubpixel))), splat(0.0f) - limit), limit);
-    const f32x8 sy_sub =
+    const vfloat sy_sub =
         min(max(round(sy_px * splat(float(kSubpixel))), splat(0.0f) - limit), limit);
 
-    i32x8 code = splat_i(0);
+    vint code = splat_i(0);
     code = code | select(behind, splat_i(kBehindNear), splat_i(0));
     code = code | select(w > splat(map.zfar), splat_i(kBeyondFar), splat_i(0));
     code = code | select(xc < splat(0.0f) - w, splat_i(kLeft), splat_i(0));
@@ -73,8 +73,8 @@ inline std::int64_t floor_div_subpixel(std::int64_t value) {
 template <bool kCountFragments>
 inline void raster_block(const TriangleSetup& t, int bx, int by, int x0, int x1, int y0, int y1,
                          std::uint32_t id, RasterTargets& targets) {
-  i32x8 edge_row[3];
-  i32x8 edge_dy[3];
+  vint edge_row[3];
+  vint edge_dy[3];
   int crossing = 0;
   for (int e = 0; e < 3; ++e) {
     const std::int64_t at_block = t.edge_origin[e] + (static_cast<std::int64_t>(t.step_x[e]) * bx +
@@ -95,13 +95,13 @@ inline void raster_block(const TriangleSetup& t, int bx, int by, int x0, int x1,
   }
 
   const double depth_block = t.depth_origin + t.depth_dx * bx + t.depth_dy * by;
-  const f32x8 depth_lanes = iota_f() * splat(static_cast<float>(t.depth_dx));
+  const vfloat depth_lanes = iota_f() * splat(static_cast<float>(t.depth_dx));
   const float depth_step_y = static_cast<float>(t.depth_dy);
   const float depth_base = static_cast<float>(depth_block);
 
-  const i32x8 lane_x = iota_i() + splat_i(bx);
-  const m8 in_x = (lane_x > splat_i(x0 - 1)) & (lane_x < splat_i(x1 + 1));
-  const f32x8 id_lanes = bitcast_f(splat_i(static_cast<std::int32_t>(id)));
+  const vint lane_x = iota_i() + splat_i(bx);
+  const vmask in_x = (lane_x > splat_i(x0 - 1)) & (lane_x < splat_i(x1 + 1));
+  const vfloat id_lanes = bitcast_f(splat_i(static_cast<std::int32_t>(id)));
 
   // Only the block's rows inside the triangle's (tile-clamped) bounding box.
   const int j0 = y0 > by ? y0 - by : 0;
@@ -110,7 +110,7 @@ inline void raster_block(const TriangleSetup& t, int bx, int by, int x0, int x1,
   for (int j = j0; j <= j1; ++j) {
     const int y = by + j;
     {
-      m8 covered = in_x;
+      vmask covered = in_x;
       for (int c = 0; c < crossing; ++c) covered = covered & ge_zero(edge_row[c]);
       if (any(covered)) {
         const std::size_t offset = static_cast<std::size_t>(y) * targets.stride + bx;
@@ -124,8 +124,8 @@ inline void raster_block(const TriangleSetup& t, int bx, int by, int x0, int x1,
         }
         float* depth_ptr = targets.inv_w.data() + offset;
         float* id_ptr = reinterpret_cast<float*>(targets.ids.data() + offset);
-        const f32x8 depth = splat(depth_base + depth_step_y * static_cast<float>(j)) + depth_lanes;
-        const m8 pass = covered & (depth > load(depth_ptr));
+        const vfloat depth = splat(depth_base + depth_step_y * static_cast<float>(j)) + depth_lanes;
+        const vmask pass = covered & (depth > load(depth_ptr));
         store(depth_ptr, select(pass, depth, load(depth_ptr)));
         store(id_ptr, select(pass, id_lanes, load(id_ptr)));
       }
@@ -139,8 +139,8 @@ inline void raster_block(const TriangleSetup& t, int bx, int by, int x0, int x1,
 template <bool kCountFragments>
 inline void raster_span_rows(const TriangleSetup& t, int span_x, int x0, int x1, int y0, int y1,
                              std::uint32_t id, RasterTargets& targets) {
-  i32x8 edge[3];
-  i32x8 edge_dy[3];
+  vint edge[3];
+  vint edge_dy[3];
   for (int e = 0; e < 3; ++e) {
     const std::int64_t at = t.edge_origin[e] + (static_cast<std::int64_t>(t.step_x[e]) * span_x +
                                                 static_cast<std::int64_t>(t.step_y[e]) * y0) *
@@ -150,14 +150,14 @@ inline void raster_span_rows(const TriangleSetup& t, int span_x, int x0, int x1,
     edge_dy[e] = splat_i(t.step_y[e]);
   }
   const double depth_start = t.depth_origin + t.depth_dx * span_x + t.depth_dy * y0;
-  const f32x8 depth_lanes = iota_f() * splat(static_cast<float>(t.depth_dx));
+  const vfloat depth_lanes = iota_f() * splat(static_cast<float>(t.depth_dx));
   const float depth_step_y = static_cast<float>(t.depth_dy);
   const float depth_base = static_cast<float>(depth_start);
-  const i32x8 lane_x = iota_i() + splat_i(span_x);
-  const m8 in_x = (lane_x > splat_i(x0 - 1)) & (lane_x < splat_i(x1 + 1));
-  const f32x8 id_lanes = bitcast_f(splat_i(static_cast<std::int32_t>(id)));
+  const vint lane_x = iota_i() + splat_i(span_x);
+  const vmask in_x = (lane_x > splat_i(x0 - 1)) & (lane_x < splat_i(x1 + 1));
+  const vfloat id_lanes = bitcast_f(splat_i(static_cast<std::int32_t>(id)));
   for (int y = y0; y <= y1; ++y) {
-    const m8 covered = in_x & ge_zero(edge[0]) & ge_zero(edge[1]) & ge_zero(edge[2]);
+    const vmask covered = in_x & ge_zero(edge[0]) & ge_zero(edge[1]) & ge_zero(edge[2]);
     if (any(covered)) {
       const std::size_t offset = static_cast<std::size_t>(y) * targets.stride + span_x;
       if constexpr (kCountFragments) {
@@ -169,10 +169,10 @@ inline void raster_span_rows(const TriangleSetup& t, int span_x, int x0, int x1,
       }
       float* depth_ptr = targets.inv_w.data() + offset;
       float* id_ptr = reinterpret_cast<float*>(targets.ids.data() + offset);
-      const f32x8 depth =
+      const vfloat depth =
           splat(depth_base + depth_step_y * static_cast<float>(y - y0)) + depth_lanes;
-      const f32x8 stored = load(depth_ptr);
-      const m8 pass = covered & (depth > stored);
+      const vfloat stored = load(depth_ptr);
+      const vmask pass = covered & (depth > stored);
       store(depth_ptr, select(pass, depth, stored));
       store(id_ptr, select(pass, id_lanes, load(id_ptr)));
     }
@@ -240,17 +240,17 @@ inline void resolve_tile(const RasterTargets& targets, const FlatAttributes& att
   const int y1 = y0 + kTileSize < targets.height ? y0 + kTileSize : targets.height;
   const bool written =
       targets.tile_written[static_cast<std::size_t>(ty) * targets.tiles_x + tx] != 0;
-  const i32x8 background = splat_i(static_cast<std::int32_t>(kBackgroundId));
+  const vint background = splat_i(static_cast<std::int32_t>(kBackgroundId));
   for (int y = y0; y < y1; ++y) {
     const std::size_t src = static_cast<std::size_t>(y) * targets.stride;
     const std::size_t dst = static_cast<std::size_t>(y) * width;
     for (int x = x0; x < x1; x += kLanes) {
-      const m8 lanes = mask_first(x1 - x);
-      const i32x8 id =
+      const vmask lanes = mask_first(x1 - x);
+      const vint id =
           written ? load_i(reinterpret_cast<const std::int32_t*>(targets.ids.data() + src + x))
                   : background;
-      const m8 drawn = !(id == background);
-      const f32x8 inv_w = written ? load(targets.inv_w.data() + src + x) : splat(1.0f);
+      const vmask drawn = !(id == background);
+      const vfloat inv_w = written ? load(targets.inv_w.data() + src + x) : splat(1.0f);
       store_masked(depth + dst + x, lanes, select(drawn, splat(1.0f) / inv_w, splat(0.0f)));
       if (normal_x != nullptr) {
         store_masked(normal_x + dst + x, lanes, gather(attributes.normal_x.data(), id, drawn));

@@ -3,7 +3,7 @@
 #include <vector>
 
 #include "raster_internal.hpp"
-#include "vec8_avx2.hpp"
+#include "simd_avx2.hpp"
 
 namespace softao::raster {
 namespace avx2 {

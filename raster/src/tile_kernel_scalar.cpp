@@ -3,7 +3,7 @@
 #include <vector>
 
 #include "raster_internal.hpp"
-#include "vec8_scalar.hpp"
+#include "simd_scalar.hpp"
 
 namespace softao::raster {
 namespace scalar {

@@ -1,7 +1,7 @@
 // softao — 8-lane SIMD types, scalar reference implementation.
 //
 // Kernel sources (*.inl) are written once against this interface and compiled twice: with this
-// header (the reference path, any CPU) and with vec8_avx2.hpp (AVX2 + FMA translation units).
+// header (the reference path, any CPU) and with simd_avx2.hpp (AVX2 + FMA translation units).
 // Every operation here rounds exactly like its AVX2 twin — min/max return the second operand
 // when either is NaN, as vminps/vmaxps do — so the two paths give bit-identical results as long
 // as kernels use only these operations (and the build keeps -ffp-contract=off).
@@ -15,288 +15,288 @@ namespace softao::simd_scalar {
 inline constexpr int kLanes = 8;
 inline constexpr const char* kName = "scalar";
 
-struct f32x8 {
+struct vfloat {
   float v[8];
 };
-struct i32x8 {
+struct vint {
   std::int32_t v[8];
 };
-struct m8 {
+struct vmask {
   bool v[8];
 };
 
 #define SOFTAO_LANES for (int i = 0; i < 8; ++i)
 
-inline f32x8 splat(float a) {
-  f32x8 r;
+inline vfloat splat(float a) {
+  vfloat r;
   SOFTAO_LANES r.v[i] = a;
   return r;
 }
-inline i32x8 splat_i(std::int32_t a) {
-  i32x8 r;
+inline vint splat_i(std::int32_t a) {
+  vint r;
   SOFTAO_LANES r.v[i] = a;
   return r;
 }
-inline f32x8 iota_f() {
-  f32x8 r;
+inline vfloat iota_f() {
+  vfloat r;
   SOFTAO_LANES r.v[i] = static_cast<float>(i);
   return r;
 }
-inline i32x8 iota_i() {
-  i32x8 r;
+inline vint iota_i() {
+  vint r;
   SOFTAO_LANES r.v[i] = i;
   return r;
 }
-inline f32x8 load(const float* p) {
-  f32x8 r;
+inline vfloat load(const float* p) {
+  vfloat r;
   std::memcpy(r.v, p, sizeof r.v);
   return r;
 }
-inline i32x8 load_i(const std::int32_t* p) {
-  i32x8 r;
+inline vint load_i(const std::int32_t* p) {
+  vint r;
   std::memcpy(r.v, p, sizeof r.v);
   return r;
 }
 // Eight uint16 values zero-extended to int32 lanes.
-inline i32x8 load_u16(const std::uint16_t* p) {
-  i32x8 r;
+inline vint load_u16(const std::uint16_t* p) {
+  vint r;
   SOFTAO_LANES r.v[i] = p[i];
   return r;
 }
-inline void store(float* p, f32x8 a) {
+inline void store(float* p, vfloat a) {
   std::memcpy(p, a.v, sizeof a.v);
 }
-inline void store_i(std::int32_t* p, i32x8 a) {
+inline void store_i(std::int32_t* p, vint a) {
   std::memcpy(p, a.v, sizeof a.v);
 }
-inline void store_masked(float* p, m8 m, f32x8 a) {
+inline void store_masked(float* p, vmask m, vfloat a) {
   SOFTAO_LANES if (m.v[i]) p[i] = a.v[i];
 }
-inline void store_masked_i(std::int32_t* p, m8 m, i32x8 a) {
+inline void store_masked_i(std::int32_t* p, vmask m, vint a) {
   SOFTAO_LANES if (m.v[i]) p[i] = a.v[i];
 }
 
-inline f32x8 operator+(f32x8 a, f32x8 b) {
+inline vfloat operator+(vfloat a, vfloat b) {
   SOFTAO_LANES a.v[i] += b.v[i];
   return a;
 }
-inline f32x8 operator-(f32x8 a, f32x8 b) {
+inline vfloat operator-(vfloat a, vfloat b) {
   SOFTAO_LANES a.v[i] -= b.v[i];
   return a;
 }
-inline f32x8 operator*(f32x8 a, f32x8 b) {
+inline vfloat operator*(vfloat a, vfloat b) {
   SOFTAO_LANES a.v[i] *= b.v[i];
   return a;
 }
-inline f32x8 operator/(f32x8 a, f32x8 b) {
+inline vfloat operator/(vfloat a, vfloat b) {
   SOFTAO_LANES a.v[i] /= b.v[i];
   return a;
 }
-inline f32x8 min(f32x8 a, f32x8 b) {
+inline vfloat min(vfloat a, vfloat b) {
   SOFTAO_LANES a.v[i] = a.v[i] < b.v[i] ? a.v[i] : b.v[i];
   return a;
 }
-inline f32x8 max(f32x8 a, f32x8 b) {
+inline vfloat max(vfloat a, vfloat b) {
   SOFTAO_LANES a.v[i] = a.v[i] > b.v[i] ? a.v[i] : b.v[i];
   return a;
 }
 // a * b + c with one rounding (fmaf; glibc uses the FMA instruction where the CPU has it).
-inline f32x8 fma(f32x8 a, f32x8 b, f32x8 c) {
+inline vfloat fma(vfloat a, vfloat b, vfloat c) {
   SOFTAO_LANES a.v[i] = std::fma(a.v[i], b.v[i], c.v[i]);
   return a;
 }
-inline f32x8 sqrt(f32x8 a) {
+inline vfloat sqrt(vfloat a) {
   SOFTAO_LANES a.v[i] = std::sqrt(a.v[i]);
   return a;
 }
-inline f32x8 abs(f32x8 a) {
+inline vfloat abs(vfloat a) {
   SOFTAO_LANES a.v[i] = std::fabs(a.v[i]);
   return a;
 }
 // Rounds to nearest, ties to even (the default MXCSR mode), as vroundps / vcvtps2dq do.
-inline f32x8 round(f32x8 a) {
+inline vfloat round(vfloat a) {
   SOFTAO_LANES a.v[i] = std::nearbyint(a.v[i]);
   return a;
 }
-inline f32x8 floor(f32x8 a) {
+inline vfloat floor(vfloat a) {
   SOFTAO_LANES a.v[i] = std::floor(a.v[i]);
   return a;
 }
 
-inline m8 operator<(f32x8 a, f32x8 b) {
-  m8 r;
+inline vmask operator<(vfloat a, vfloat b) {
+  vmask r;
   SOFTAO_LANES r.v[i] = a.v[i] < b.v[i];
   return r;
 }
-inline m8 operator<=(f32x8 a, f32x8 b) {
-  m8 r;
+inline vmask operator<=(vfloat a, vfloat b) {
+  vmask r;
   SOFTAO_LANES r.v[i] = a.v[i] <= b.v[i];
   return r;
 }
-inline m8 operator>(f32x8 a, f32x8 b) {
-  m8 r;
+inline vmask operator>(vfloat a, vfloat b) {
+  vmask r;
   SOFTAO_LANES r.v[i] = a.v[i] > b.v[i];
   return r;
 }
-inline m8 operator>=(f32x8 a, f32x8 b) {
-  m8 r;
+inline vmask operator>=(vfloat a, vfloat b) {
+  vmask r;
   SOFTAO_LANES r.v[i] = a.v[i] >= b.v[i];
   return r;
 }
-inline m8 operator==(f32x8 a, f32x8 b) {
-  m8 r;
+inline vmask operator==(vfloat a, vfloat b) {
+  vmask r;
   SOFTAO_LANES r.v[i] = a.v[i] == b.v[i];
   return r;
 }
-inline m8 is_finite(f32x8 a) {
-  m8 r;
+inline vmask is_finite(vfloat a) {
+  vmask r;
   SOFTAO_LANES r.v[i] = std::isfinite(a.v[i]);
   return r;
 }
 
-inline m8 operator&(m8 a, m8 b) {
+inline vmask operator&(vmask a, vmask b) {
   SOFTAO_LANES a.v[i] = a.v[i] && b.v[i];
   return a;
 }
-inline m8 operator|(m8 a, m8 b) {
+inline vmask operator|(vmask a, vmask b) {
   SOFTAO_LANES a.v[i] = a.v[i] || b.v[i];
   return a;
 }
-inline m8 operator!(m8 a) {
+inline vmask operator!(vmask a) {
   SOFTAO_LANES a.v[i] = !a.v[i];
   return a;
 }
-inline m8 andnot(m8 a, m8 b) {
+inline vmask andnot(vmask a, vmask b) {
   SOFTAO_LANES a.v[i] = !a.v[i] && b.v[i];
   return a;
 }  // ~a & b
-inline m8 mask_first(int n) {
-  m8 r;
+inline vmask mask_first(int n) {
+  vmask r;
   SOFTAO_LANES r.v[i] = i < n;
   return r;
 }  // lanes [0, n)
-inline int bits(m8 a) {
+inline int bits(vmask a) {
   int r = 0;
   SOFTAO_LANES r |= a.v[i] ? (1 << i) : 0;
   return r;
 }
-inline bool any(m8 a) {
+inline bool any(vmask a) {
   return bits(a) != 0;
 }
-inline bool all(m8 a) {
+inline bool all(vmask a) {
   return bits(a) == 0xFF;
 }
 
-inline f32x8 select(m8 m, f32x8 a, f32x8 b) {
+inline vfloat select(vmask m, vfloat a, vfloat b) {
   SOFTAO_LANES b.v[i] = m.v[i] ? a.v[i] : b.v[i];
   return b;
 }
-inline i32x8 select(m8 m, i32x8 a, i32x8 b) {
+inline vint select(vmask m, vint a, vint b) {
   SOFTAO_LANES b.v[i] = m.v[i] ? a.v[i] : b.v[i];
   return b;
 }
 
-inline i32x8 operator+(i32x8 a, i32x8 b) {
+inline vint operator+(vint a, vint b) {
   SOFTAO_LANES a.v[i] = static_cast<std::int32_t>(static_cast<std::uint32_t>(a.v[i]) +
                                                   static_cast<std::uint32_t>(b.v[i]));
   return a;
 }
-inline i32x8 operator-(i32x8 a, i32x8 b) {
+inline vint operator-(vint a, vint b) {
   SOFTAO_LANES a.v[i] = static_cast<std::int32_t>(static_cast<std::uint32_t>(a.v[i]) -
                                                   static_cast<std::uint32_t>(b.v[i]));
   return a;
 }
-inline i32x8 operator*(i32x8 a, i32x8 b) {
+inline vint operator*(vint a, vint b) {
   SOFTAO_LANES a.v[i] = static_cast<std::int32_t>(static_cast<std::uint32_t>(a.v[i]) *
                                                   static_cast<std::uint32_t>(b.v[i]));
   return a;
 }
-inline i32x8 operator&(i32x8 a, i32x8 b) {
+inline vint operator&(vint a, vint b) {
   SOFTAO_LANES a.v[i] &= b.v[i];
   return a;
 }
-inline i32x8 operator|(i32x8 a, i32x8 b) {
+inline vint operator|(vint a, vint b) {
   SOFTAO_LANES a.v[i] |= b.v[i];
   return a;
 }
-inline i32x8 operator^(i32x8 a, i32x8 b) {
+inline vint operator^(vint a, vint b) {
   SOFTAO_LANES a.v[i] ^= b.v[i];
   return a;
 }
-inline i32x8 shr_logical(i32x8 a, int n) {
+inline vint shr_logical(vint a, int n) {
   SOFTAO_LANES a.v[i] = static_cast<std::int32_t>(static_cast<std::uint32_t>(a.v[i]) >> n);
   return a;
 }
-inline i32x8 shl(i32x8 a, int n) {
+inline vint shl(vint a, int n) {
   SOFTAO_LANES a.v[i] = static_cast<std::int32_t>(static_cast<std::uint32_t>(a.v[i]) << n);
   return a;
 }
-inline i32x8 min_i(i32x8 a, i32x8 b) {
+inline vint min_i(vint a, vint b) {
   SOFTAO_LANES a.v[i] = a.v[i] < b.v[i] ? a.v[i] : b.v[i];
   return a;
 }
-inline i32x8 max_i(i32x8 a, i32x8 b) {
+inline vint max_i(vint a, vint b) {
   SOFTAO_LANES a.v[i] = a.v[i] > b.v[i] ? a.v[i] : b.v[i];
   return a;
 }
-inline m8 operator>(i32x8 a, i32x8 b) {
-  m8 r;
+inline vmask operator>(vint a, vint b) {
+  vmask r;
   SOFTAO_LANES r.v[i] = a.v[i] > b.v[i];
   return r;
 }
-inline m8 operator<(i32x8 a, i32x8 b) {
-  m8 r;
+inline vmask operator<(vint a, vint b) {
+  vmask r;
   SOFTAO_LANES r.v[i] = a.v[i] < b.v[i];
   return r;
 }
-inline m8 operator==(i32x8 a, i32x8 b) {
-  m8 r;
+inline vmask operator==(vint a, vint b) {
+  vmask r;
   SOFTAO_LANES r.v[i] = a.v[i] == b.v[i];
   return r;
 }
-inline m8 ge_zero(i32x8 a) {
-  m8 r;
+inline vmask ge_zero(vint a) {
+  vmask r;
   SOFTAO_LANES r.v[i] = a.v[i] >= 0;
   return r;
 }
 
-inline f32x8 to_float(i32x8 a) {
-  f32x8 r;
+inline vfloat to_float(vint a) {
+  vfloat r;
   SOFTAO_LANES r.v[i] = static_cast<float>(a.v[i]);
   return r;
 }
 // Truncating conversion; lanes must be in int32 range (callers clamp first).
-inline i32x8 to_int_trunc(f32x8 a) {
-  i32x8 r;
+inline vint to_int_trunc(vfloat a) {
+  vint r;
   SOFTAO_LANES r.v[i] = static_cast<std::int32_t>(a.v[i]);
   return r;
 }
-inline f32x8 bitcast_f(i32x8 a) {
-  f32x8 r;
+inline vfloat bitcast_f(vint a) {
+  vfloat r;
   std::memcpy(r.v, a.v, sizeof r.v);
   return r;
 }
-inline i32x8 bitcast_i(f32x8 a) {
-  i32x8 r;
+inline vint bitcast_i(vfloat a) {
+  vint r;
   std::memcpy(r.v, a.v, sizeof r.v);
   return r;
 }
 
 // base[idx] for active lanes, 0 for inactive ones (inactive indices are never read).
-inline f32x8 gather(const float* base, i32x8 idx, m8 active) {
-  f32x8 r;
+inline vfloat gather(const float* base, vint idx, vmask active) {
+  vfloat r;
   SOFTAO_LANES r.v[i] = active.v[i] ? base[idx.v[i]] : 0.0f;
   return r;
 }
-inline i32x8 gather_i(const std::int32_t* base, i32x8 idx, m8 active) {
-  i32x8 r;
+inline vint gather_i(const std::int32_t* base, vint idx, vmask active) {
+  vint r;
   SOFTAO_LANES r.v[i] = active.v[i] ? base[idx.v[i]] : 0;
   return r;
 }
-inline float lane(f32x8 a, int i) {
+inline float lane(vfloat a, int i) {
   return a.v[i];
 }
-inline std::int32_t lane(i32x8 a, int i) {
+inline std::int32_t lane(vint a, int i) {
   return a.v[i];
 }
 
