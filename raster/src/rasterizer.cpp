@@ -55,7 +55,7 @@ Projection make_projection(const Camera& camera, int width, int height) {
 
 struct Rasterizer::Impl {
   explicit Impl(Context& c)
-      : context(c), kernels(c.simd() == SimdPath::kAvx2 ? avx2_kernels() : scalar_kernels()) {}
+      : context(c), kernels(c.simd() == SimdPath::kScalar ? scalar_kernels() : avx2_kernels()) {}
 
   Context& context;
   const Kernels& kernels;

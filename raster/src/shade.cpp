@@ -97,7 +97,7 @@ Status shade(Context& context, const GBuffer& g, const Projection& projection, c
   p.out_stride = out.stride;
 
   const auto kernel =
-      context.simd() == SimdPath::kAvx2 ? &shade_avx2::shade_rows : &shade_scalar::shade_rows;
+      context.simd() == SimdPath::kScalar ? &shade_scalar::shade_rows : &shade_avx2::shade_rows;
   using shade_detail::kRowsPerBand;
   const auto bands = static_cast<std::size_t>((g.height + kRowsPerBand - 1) / kRowsPerBand);
   context.pool().parallel_for(bands, [&](std::size_t band, int) {
