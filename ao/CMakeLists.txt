@@ -4,13 +4,16 @@ add_library(softao_ao
   src/hbao.cpp
   src/hbao_scalar.cpp
   src/hbao_avx2.cpp
+  src/hbao_avx512.cpp
   src/ssao.cpp
   src/ssao_scalar.cpp
   src/ssao_avx2.cpp
+  src/ssao_avx512.cpp
   src/unsharp.cpp
   src/blur.cpp
   src/blur_scalar.cpp
   src/blur_avx2.cpp
+  src/blur_avx512.cpp
   src/frame.cpp
   src/metrics.cpp
 )

@@ -1,5 +1,6 @@
 // AO and blur on the sponza G-buffer (CameraMain view) or the builtin default scene.
-// HBAO arguments: directions, steps, image height (16:9), threads, simd (0 scalar, 1 avx2).
+// HBAO arguments: directions, steps, image height (16:9), threads, simd (0 scalar, 1 avx2,
+// 2 avx512).
 #include "bench_common.hpp"
 
 namespace {
@@ -17,7 +18,8 @@ const Frame& frame(int h) {
   const softao::Scene& s = bench::scene(sponza ? SOFTAO_BENCH_SCENE : "builtin:default");
   const int w = h * 16 / 9;
   const softao::Camera cam = bench::camera_for(s, w, h, sponza);
-  softao::Rasterizer rasterizer(bench::context(2, softao::cpu_has_avx2()));
+  softao::Rasterizer rasterizer(
+      bench::context(2, softao::cpu_has_avx2() ? bench::kAvx2 : bench::kScalar));
   Frame f;
   softao::RasterStats stats;
   softao::GBufferChannels channels;
@@ -31,25 +33,17 @@ float radius() {
   return bench::have_sponza() ? 0.5f : 0.1f;
 }
 
-bool simd_ok(benchmark::State& state, bool avx2) {
-  if (avx2 && !softao::cpu_has_avx2()) {
-    state.SkipWithError("no AVX2");
-    return false;
-  }
-  return true;
-}
-
 }  // namespace
 
 static void BM_Hbao(benchmark::State& state) {
-  const bool avx2 = state.range(4) != 0;
-  if (!simd_ok(state, avx2)) return;
+  const int simd = static_cast<int>(state.range(4));
+  if (!bench::simd_ok(state, simd)) return;
   const Frame& f = frame(static_cast<int>(state.range(2)));
   softao::HbaoSettings settings;
   settings.directions = static_cast<int>(state.range(0));
   settings.steps = static_cast<int>(state.range(1));
   settings.radius = radius();
-  softao::Context& ctx = bench::context(static_cast<int>(state.range(3)), avx2);
+  softao::Context& ctx = bench::context(static_cast<int>(state.range(3)), simd);
   std::vector<float> ao;
   if (!softao::compute_hbao(ctx, f.gbuffer, f.projection, settings, ao))
     state.SkipWithError("warm-up failed");
@@ -62,7 +56,7 @@ static void BM_Hbao(benchmark::State& state) {
       benchmark::Counter::kIsIterationInvariantRate);
 }
 BENCHMARK(BM_Hbao)
-    ->ArgNames({"dirs", "steps", "height", "threads", "avx2"})
+    ->ArgNames({"dirs", "steps", "height", "threads", "simd"})
     ->Args({4, 4, 1080, 2, 1})
     ->Args({8, 6, 1080, 2, 1})
     ->Args({16, 8, 1080, 2, 1})
@@ -71,17 +65,21 @@ BENCHMARK(BM_Hbao)
     ->Args({8, 6, 1080, 1, 1})
     ->Args({8, 6, 1080, 1, 0})
     ->Args({8, 6, 1080, 2, 0})
+    ->Args({4, 4, 1080, 2, 2})
+    ->Args({8, 6, 1080, 2, 2})
+    ->Args({16, 8, 1080, 2, 2})
+    ->Args({8, 6, 1080, 1, 2})
     ->Unit(benchmark::kMillisecond)
     ->UseRealTime();
 
 static void BM_Ssao(benchmark::State& state) {
-  const bool avx2 = state.range(1) != 0;
-  if (!simd_ok(state, avx2)) return;
+  const int simd = static_cast<int>(state.range(1));
+  if (!bench::simd_ok(state, simd)) return;
   const Frame& f = frame(1080);
   softao::SsaoSettings settings;
   settings.samples = static_cast<int>(state.range(0));
   settings.radius = radius();
-  softao::Context& ctx = bench::context(2, avx2);
+  softao::Context& ctx = bench::context(2, simd);
   std::vector<float> ao;
   if (!softao::compute_ssao(ctx, f.gbuffer, f.projection, settings, ao))
     state.SkipWithError("warm-up failed");
@@ -91,18 +89,18 @@ static void BM_Ssao(benchmark::State& state) {
   }
 }
 BENCHMARK(BM_Ssao)
-    ->ArgNames({"samples", "avx2"})
-    ->ArgsProduct({{16, 32}, {0, 1}})
+    ->ArgNames({"samples", "simd"})
+    ->ArgsProduct({{16, 32}, {0, 1, 2}})
     ->Unit(benchmark::kMillisecond)
     ->UseRealTime();
 
 static void BM_Blur(benchmark::State& state) {
-  const bool avx2 = state.range(1) != 0;
-  if (!simd_ok(state, avx2)) return;
+  const int simd = static_cast<int>(state.range(1));
+  if (!bench::simd_ok(state, simd)) return;
   const Frame& f = frame(1080);
   softao::BlurSettings settings;
   settings.mode = state.range(0) != 0 ? softao::BlurMode::kBilateral : softao::BlurMode::kGaussian;
-  softao::Context& ctx = bench::context(static_cast<int>(state.range(2)), avx2);
+  softao::Context& ctx = bench::context(static_cast<int>(state.range(2)), simd);
   std::vector<float> ao(f.gbuffer.pixel_count(), 0.5f), scratch;
   if (!softao::blur_ao(ctx, f.gbuffer, settings, ao, scratch))
     state.SkipWithError("warm-up failed");
@@ -111,8 +109,8 @@ static void BM_Blur(benchmark::State& state) {
   }
 }
 BENCHMARK(BM_Blur)
-    ->ArgNames({"bilateral", "avx2", "threads"})
-    ->ArgsProduct({{0, 1}, {0, 1}, {1, 2}})
+    ->ArgNames({"bilateral", "simd", "threads"})
+    ->ArgsProduct({{0, 1}, {0, 1, 2}, {1, 2}})
     ->Unit(benchmark::kMillisecond)
     ->UseRealTime();
 

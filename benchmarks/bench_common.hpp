@@ -11,16 +11,31 @@
 
 namespace bench {
 
-inline softao::Context& context(int threads, bool avx2) {
-  static std::map<std::pair<int, bool>, std::unique_ptr<softao::Context>> contexts;
-  auto& slot = contexts[{threads, avx2}];
+// SIMD levels as benchmark arguments: 0 scalar, 1 AVX2, 2 AVX-512 (a bool true means AVX2).
+inline constexpr int kScalar = 0, kAvx2 = 1, kAvx512 = 2;
+
+inline softao::Context& context(int threads, int simd) {
+  static std::map<std::pair<int, int>, std::unique_ptr<softao::Context>> contexts;
+  auto& slot = contexts[{threads, simd}];
   if (!slot) {
     softao::ContextOptions options;
     options.threads = threads;
-    options.simd = avx2 ? softao::SimdRequest::kAvx2 : softao::SimdRequest::kScalar;
+    options.simd = simd == kAvx512 ? softao::SimdRequest::kAvx512
+                   : simd == kAvx2 ? softao::SimdRequest::kAvx2
+                                   : softao::SimdRequest::kScalar;
     if (!softao::Context::create(options, slot)) std::abort();
   }
   return *slot;
+}
+
+// False (and the benchmark marked skipped) when this CPU lacks the requested SIMD level.
+inline bool simd_ok(benchmark::State& state, int simd) {
+  if ((simd == kAvx2 && !softao::cpu_has_avx2()) ||
+      (simd == kAvx512 && !softao::cpu_has_avx512())) {
+    state.SkipWithError(simd == kAvx2 ? "no AVX2" : "no AVX-512");
+    return false;
+  }
+  return true;
 }
 
 inline const softao::Scene& scene(const std::string& name) {

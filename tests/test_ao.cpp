@@ -420,7 +420,7 @@ Scene broken_scene(const Projection& p) {
 
 void require_all_passes_valid(const Scene& scene, const Projection& p, const HbaoSettings& h,
                               const SsaoSettings& s, const UnsharpSettings& u) {
-  for (SimdRequest simd : {SimdRequest::kScalar, SimdRequest::kAuto}) {
+  for (SimdRequest simd : test::available_simd()) {
     require_valid(run_hbao(2, simd, scene, p, h), scene.gbuffer);
     require_valid(run_ssao(2, simd, scene, p, s), scene.gbuffer);
   }
@@ -516,7 +516,8 @@ TEST_CASE("AO passes reject bad settings and inputs with a message", "[ao]") {
   CHECK(fails(compute_unsharp(*context, scene.gbuffer, p, u, ao), "strength"));
 }
 
-TEST_CASE("AO passes: scalar and AVX2 agree, thread counts are bit-identical", "[ao][threads]") {
+TEST_CASE("AO passes: scalar, AVX2 and AVX-512 agree, thread counts are bit-identical",
+          "[ao][threads]") {
   const Projection p = make_projection(203, 61);  // not a multiple of 8: exercises the tails
   Scene scene = corner_scene(p, true, 3.0);
   // add a nearer tilted plate so depth discontinuities appear
@@ -551,20 +552,24 @@ TEST_CASE("AO passes: scalar and AVX2 agree, thread counts are bit-identical", "
     CHECK(run_ssao(threads, SimdRequest::kScalar, scene, p, s) == ssao1);
     CHECK(run_unsharp(threads, scene, p, u) == unsharp1);
   }
-  if (!cpu_has_avx2()) return;
-  const std::vector<float> hbao_avx = run_hbao(1, SimdRequest::kAvx2, scene, p, h);
-  const std::vector<float> ssao_avx = run_ssao(1, SimdRequest::kAvx2, scene, p, s);
-  float worst_hbao = 0.0f, worst_ssao = 0.0f;
-  for (std::size_t i = 0; i < hbao1.size(); ++i) {
-    worst_hbao = std::max(worst_hbao, std::abs(hbao1[i] - hbao_avx[i]));
-    worst_ssao = std::max(worst_ssao, std::abs(ssao1[i] - ssao_avx[i]));
-  }
-  INFO("largest scalar/AVX2 difference: hbao " << worst_hbao << ", ssao " << worst_ssao);
-  CHECK(worst_hbao <= 1e-4f);
-  CHECK(worst_ssao <= 1e-4f);
-  for (int threads : {2, 7}) {
-    CHECK(run_hbao(threads, SimdRequest::kAvx2, scene, p, h) == hbao_avx);
-    CHECK(run_ssao(threads, SimdRequest::kAvx2, scene, p, s) == ssao_avx);
+  for (SimdRequest simd : test::vector_simd()) {
+    const char* name = simd == SimdRequest::kAvx512 ? "AVX-512" : "AVX2";
+    INFO("path " << name);
+    const std::vector<float> hbao_wide = run_hbao(1, simd, scene, p, h);
+    const std::vector<float> ssao_wide = run_ssao(1, simd, scene, p, s);
+    float worst_hbao = 0.0f, worst_ssao = 0.0f;
+    for (std::size_t i = 0; i < hbao1.size(); ++i) {
+      worst_hbao = std::max(worst_hbao, std::abs(hbao1[i] - hbao_wide[i]));
+      worst_ssao = std::max(worst_ssao, std::abs(ssao1[i] - ssao_wide[i]));
+    }
+    INFO("largest scalar/" << name << " difference: hbao " << worst_hbao << ", ssao "
+                           << worst_ssao);
+    CHECK(worst_hbao <= 1e-4f);
+    CHECK(worst_ssao <= 1e-4f);
+    for (int threads : {2, 7}) {
+      CHECK(run_hbao(threads, simd, scene, p, h) == hbao_wide);
+      CHECK(run_ssao(threads, simd, scene, p, s) == ssao_wide);
+    }
   }
 }
 

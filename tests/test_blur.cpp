@@ -128,7 +128,7 @@ BlurSettings settings(BlurMode mode, int radius, float sharpness = 100.0f) {
 TEST_CASE("Blur matches the documented filter computed in double precision", "[ao][blur]") {
   const GBuffer g = stepped_depth(77, 45);
   const std::vector<float> ao = random_ao(g.pixel_count());
-  for (SimdRequest simd : {SimdRequest::kScalar, SimdRequest::kAuto}) {
+  for (SimdRequest simd : test::available_simd()) {
     for (int radius : {1, 4, 9}) {
       INFO("radius " << radius);
       const auto gaussian = run_blur(2, simd, g, settings(BlurMode::kGaussian, radius), ao);
@@ -196,7 +196,8 @@ TEST_CASE("Blur survives 1x1, 4097x17, radius 64 and non-finite depth", "[ao][bl
   }
 }
 
-TEST_CASE("Blur: scalar and AVX2 agree, thread counts are bit-identical", "[ao][blur][threads]") {
+TEST_CASE("Blur: scalar, AVX2 and AVX-512 agree, thread counts are bit-identical",
+          "[ao][blur][threads]") {
   const GBuffer g = stepped_depth(203, 67);
   const std::vector<float> ao = random_ao(g.pixel_count());
   for (BlurMode mode : {BlurMode::kGaussian, BlurMode::kBilateral}) {
@@ -204,12 +205,14 @@ TEST_CASE("Blur: scalar and AVX2 agree, thread counts are bit-identical", "[ao][
     const auto scalar1 = run_blur(1, SimdRequest::kScalar, g, s, ao);
     CHECK(run_blur(2, SimdRequest::kScalar, g, s, ao) == scalar1);
     CHECK(run_blur(7, SimdRequest::kScalar, g, s, ao) == scalar1);
-    if (!cpu_has_avx2()) continue;
-    const auto avx1 = run_blur(1, SimdRequest::kAvx2, g, s, ao);
-    INFO("largest scalar/AVX2 difference " << largest_difference(scalar1, avx1));
-    CHECK(largest_difference(scalar1, avx1) <= 1e-4f);
-    CHECK(run_blur(2, SimdRequest::kAvx2, g, s, ao) == avx1);
-    CHECK(run_blur(7, SimdRequest::kAvx2, g, s, ao) == avx1);
+    for (SimdRequest simd : test::vector_simd()) {
+      const auto wide1 = run_blur(1, simd, g, s, ao);
+      INFO((simd == SimdRequest::kAvx512 ? "AVX-512" : "AVX2")
+           << ": largest difference from scalar " << largest_difference(scalar1, wide1));
+      CHECK(largest_difference(scalar1, wide1) <= 1e-4f);
+      CHECK(run_blur(2, simd, g, s, ao) == wide1);
+      CHECK(run_blur(7, simd, g, s, ao) == wide1);
+    }
   }
 }
 

@@ -26,7 +26,8 @@ double corner_depth(const Camera& c, const Bounds& b, bool largest) {
   const glm::dmat4 view = c.view();
   double best = largest ? -1e300 : 1e300;
   for (int k = 0; k < 8; ++k) {
-    const glm::dvec3 p((k & 1) ? b.max.x : b.min.x, (k & 2) ? b.max.y : b.min.y, (k & 4) ? b.max.z : b.min.z);
+    const glm::dvec3 p((k & 1) ? b.max.x : b.min.x, (k & 2) ? b.max.y : b.min.y,
+                       (k & 4) ? b.max.z : b.min.z);
     const double d = -(view * glm::dvec4(p, 1.0)).z;
     best = largest ? std::max(best, d) : std::min(best, d);
   }
@@ -48,7 +49,8 @@ TEST_CASE("the framing rule of CONTRACT.md", "[camera]") {
   REQUIRE(c.up == glm::dvec3(0, 1, 0));
   REQUIRE(c.fov_y_deg == 60.0);
   REQUIRE(c.zfar == Approx(1.01 * corner_depth(c, b, true)).epsilon(1e-12));
-  REQUIRE(c.znear == Approx(std::max(c.zfar / 1000, 0.99 * corner_depth(c, b, false))).epsilon(1e-12));
+  REQUIRE(c.znear ==
+          Approx(std::max(c.zfar / 1000, 0.99 * corner_depth(c, b, false))).epsilon(1e-12));
 
   SECTION("each flag is defaulted on its own") {
     CameraRequest r;
@@ -59,7 +61,8 @@ TEST_CASE("the framing rule of CONTRACT.md", "[camera]") {
     REQUIRE(d.target == glm::dvec3(10, 0, 0));
     REQUIRE(d.fov_y_deg == 30.0);
     const double fy = 30.0 * kPi / 180.0, fx = 2 * std::atan(std::tan(fy / 2) * 2.0);
-    const glm::dvec3 eye = d.target + glm::normalize(glm::dvec3(1, 1, 2)) * (b.half_diagonal() / std::sin(std::min(fy, fx) / 2));
+    const glm::dvec3 eye = d.target + glm::normalize(glm::dvec3(1, 1, 2)) *
+                                          (b.half_diagonal() / std::sin(std::min(fy, fx) / 2));
     REQUIRE(glm::length(d.eye - eye) < 1e-9);
     r.znear = 0.5;
     REQUIRE(resolve_camera(scene, b, r, 200, 100, d).ok());

@@ -277,6 +277,25 @@ TEST_CASE("stats JSON has every contract key and one frame per --repeat", "[cli]
   CHECK(has_key(to_stdout.out, "frame_ms"));
 }
 
+TEST_CASE("--simd avx512 is opt-in: reported when it ran, one line where the CPU lacks it",
+          "[cli]") {
+  const std::string stats = fresh("cli_avx512.json");
+  const std::string image = fresh("cli_avx512.ppm");
+  const Run run = softao_cli(std::string("render ") + kSmall + " --simd avx512 --stats-json " +
+                             stats + " -o " + image);
+  if (softao::cpu_has_avx512()) {
+    INFO(run.err);
+    REQUIRE(run.exit_code == 0);
+    CHECK(json_value(read_text(stats), "simd") == "\"avx512\"");
+    CHECK(json_value(read_text(stats), "simd_requested") == "\"avx512\"");
+  } else {
+    CHECK(run.exit_code != 0);
+    CHECK(is_one_error_line(run.err));
+    CHECK(run.err.find("avx512") != std::string::npos);
+    CHECK_FALSE(file_exists(image));
+  }
+}
+
 TEST_CASE("PFM and PPM outputs have the right header and size", "[cli]") {
   const std::string shaded = fresh("cli_size.ppm");
   const std::string ao = fresh("cli_size_ao.pfm");

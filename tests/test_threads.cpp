@@ -62,4 +62,17 @@ TEST_CASE("context options are checked", "[threads]") {
   REQUIRE(context->simd() == SimdPath::kScalar);
   options.simd = SimdRequest::kAvx2;
   REQUIRE(Context::create(options, context).ok() == cpu_has_avx2());
+  options.simd = SimdRequest::kAvx512;
+  const Status avx512 = Context::create(options, context);
+  REQUIRE(avx512.ok() == cpu_has_avx512());
+  if (avx512.ok()) {
+    REQUIRE(context->simd() == SimdPath::kAvx512);
+    REQUIRE(to_string(context->simd()) == "avx512");
+  } else {
+    REQUIRE(avx512.message().find("avx512") != std::string::npos);
+  }
+  // auto is the contract's: AVX2 where present, else scalar; AVX-512 only when asked for.
+  options.simd = SimdRequest::kAuto;
+  REQUIRE(Context::create(options, context).ok());
+  REQUIRE(context->simd() == (cpu_has_avx2() ? SimdPath::kAvx2 : SimdPath::kScalar));
 }

@@ -12,6 +12,20 @@
 
 namespace softao::test {
 
+std::vector<SimdRequest> available_simd() {
+  std::vector<SimdRequest> paths = {SimdRequest::kScalar};
+  const std::vector<SimdRequest> wide = vector_simd();
+  paths.insert(paths.end(), wide.begin(), wide.end());
+  return paths;
+}
+
+std::vector<SimdRequest> vector_simd() {
+  std::vector<SimdRequest> paths;
+  if (cpu_has_avx2()) paths.push_back(SimdRequest::kAvx2);
+  if (cpu_has_avx512()) paths.push_back(SimdRequest::kAvx512);
+  return paths;
+}
+
 std::unique_ptr<Context> make_context(int threads, SimdRequest simd) {
   std::unique_ptr<Context> context;
   ContextOptions options;

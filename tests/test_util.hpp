@@ -2,6 +2,7 @@
 #pragma once
 #include <memory>
 #include <string>
+#include <vector>
 
 #include "softao/context.hpp"
 
@@ -9,6 +10,10 @@ namespace softao::test {
 
 // A context with `threads` threads on the requested SIMD path (aborts the test on failure).
 std::unique_ptr<Context> make_context(int threads, SimdRequest simd = SimdRequest::kAuto);
+// Every SIMD path this CPU runs, scalar first: tests cover each one, not just the widest.
+std::vector<SimdRequest> available_simd();
+// The SIMD paths beyond scalar this CPU runs (AVX2, AVX-512), each compared with scalar.
+std::vector<SimdRequest> vector_simd();
 // A fresh path under the build tree's test scratch folder.
 std::string temp_path(const std::string& name);
 bool file_exists(const std::string& path);

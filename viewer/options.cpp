@@ -328,11 +328,13 @@ const std::vector<FlagSpec>& flag_table() {
        [](auto f, auto v, RenderOptions& o) {
          return parse_int_in(f, v, 1, kMaxThreads, o.threads);
        }},
-      {"--simd", "", "MODE", "auto, avx2, scalar", "auto",
+      {"--simd", "", "MODE", "auto (avx2 where the CPU has it), avx2, scalar, avx512 (opt-in)",
+       "auto",
        [](auto f, auto v, RenderOptions& o) {
          return parse_choice<SimdRequest>(f, v,
                                           {{"auto", SimdRequest::kAuto},
                                            {"avx2", SimdRequest::kAvx2},
+                                           {"avx512", SimdRequest::kAvx512},
                                            {"scalar", SimdRequest::kScalar}},
                                           o.simd);
        }},
@@ -610,6 +612,8 @@ std::string_view to_string(SimdRequest request) {
       return "avx2";
     case SimdRequest::kScalar:
       return "scalar";
+    case SimdRequest::kAvx512:
+      return "avx512";
   }
   return "?";
 }

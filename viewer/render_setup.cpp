@@ -46,6 +46,10 @@ Status make_context(const RenderOptions& options, std::unique_ptr<Context>& out)
   if (!status && options.simd == SimdRequest::kAvx2 && !cpu_has_avx2()) {
     return Status::error("--simd: 'avx2' is not supported by this CPU (use auto or scalar)");
   }
+  if (!status && options.simd == SimdRequest::kAvx512 && !cpu_has_avx512()) {
+    return Status::error(
+        "--simd: 'avx512' is not supported by this CPU (use auto, avx2 or scalar)");
+  }
   return status;
 }
 
@@ -83,6 +87,7 @@ Status make_frame_settings(const RenderOptions& options, const LoadedScene& load
   ao.unsharp.strength = options.unsharp_strength;
   ao.raytrace_samples =
       options.ao == AoMode::kRaytrace ? options.effective_samples() : kDefaultRaytraceSamples;
+  ao.resolution = options.ao_resolution;
 
   out.blur.mode = options.effective_blur();
   out.blur.radius = options.blur_radius;

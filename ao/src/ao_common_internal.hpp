@@ -5,10 +5,37 @@
 #include <limits>
 #include <string>
 
+#include "softao/context.hpp"
 #include "softao/gbuffer.hpp"
 #include "softao/status.hpp"
 
 namespace softao::ao_detail {
+
+// The variant of a kernel for the context's SIMD path, picked once per pass.
+template <class Kernel>
+Kernel pick_kernel(SimdPath path, Kernel scalar, Kernel avx2, Kernel avx512) {
+  switch (path) {
+    case SimdPath::kAvx512:
+      return avx512;
+    case SimdPath::kAvx2:
+      return avx2;
+    case SimdPath::kScalar:
+      break;
+  }
+  return scalar;
+}
+
+// Runs a per-row AO kernel, kernel(params, y, out + y * width), over every row on the pool. One
+// index per row: the split never depends on the thread count, so neither do the results.
+template <class Params>
+void run_rows(Context& context, int width, int height,
+              void (*kernel)(const Params& params, int y, float* out_row), const Params& params,
+              float* out) {
+  const auto stride = static_cast<std::size_t>(width);
+  context.pool().parallel_for(static_cast<std::size_t>(height), [&](std::size_t row, int) {
+    kernel(params, static_cast<int>(row), out + row * stride);
+  });
+}
 
 inline bool is_foreground_depth(float depth) {
   return std::isfinite(depth) && depth > 0.0f;

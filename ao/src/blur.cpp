@@ -86,10 +86,14 @@ Status blur_ao(Context& context, const GBuffer& gbuffer, const BlurSettings& set
 
   const blur_detail::KernelParams params = make_params(gbuffer, settings);
   scratch.resize(ao.size());
-  const bool avx2 = context.simd() == SimdPath::kAvx2;
-  run_x_pass(context, params, avx2 ? &blur_avx2::blur_rows_x : &blur_scalar::blur_rows_x, ao.data(),
-             scratch.data());
-  run_y_pass(context, params, avx2 ? &blur_avx2::blur_tile_y : &blur_scalar::blur_tile_y,
+  const SimdPath path = context.simd();
+  run_x_pass(context, params,
+             ao_detail::pick_kernel(path, &blur_scalar::blur_rows_x, &blur_avx2::blur_rows_x,
+                                    &blur_avx512::blur_rows_x),
+             ao.data(), scratch.data());
+  run_y_pass(context, params,
+             ao_detail::pick_kernel(path, &blur_scalar::blur_tile_y, &blur_avx2::blur_tile_y,
+                                    &blur_avx512::blur_tile_y),
              scratch.data(), ao.data());
   return Status();
 }

@@ -39,3 +39,10 @@ void blur_rows_x(const blur_detail::KernelParams& params, const float* in, float
 void blur_tile_y(const blur_detail::KernelParams& params, const float* in, float* out, int x_begin,
                  int x_end, int y_begin, int y_end);
 }  // namespace softao::blur_avx2
+
+namespace softao::blur_avx512 {
+void blur_rows_x(const blur_detail::KernelParams& params, const float* in, float* out, int y_begin,
+                 int y_end);
+void blur_tile_y(const blur_detail::KernelParams& params, const float* in, float* out, int x_begin,
+                 int x_end, int y_begin, int y_end);
+}  // namespace softao::blur_avx512

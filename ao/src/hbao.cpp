@@ -32,7 +32,7 @@ Status check_settings(const HbaoSettings& s) {
 void fill_noise(hbao_detail::KernelParams& p) {
   const double two_pi = 2.0 * std::numbers::pi;
   for (int tile_y = 0; tile_y < noise::kTileSize; ++tile_y) {
-    for (int lane = 0; lane < 8; ++lane) {
+    for (int lane = 0; lane < noise::kMaxLanes; ++lane) {
       const int i = noise::tile_index(lane, tile_y);
       const auto k = static_cast<std::uint32_t>(2 * i);
       const double phi = static_cast<double>(noise::uniform(k)) * two_pi / p.directions;
@@ -91,20 +91,9 @@ Status compute_hbao(Context& context, const GBuffer& gbuffer, const Projection& 
   if (gbuffer.pixel_count() == 0) return Status();
 
   const hbao_detail::KernelParams params = make_params(gbuffer, projection, settings);
-  const bool avx2 = context.simd() == SimdPath::kAvx2;
-  float* out = ao.data();
-  const auto width = static_cast<std::size_t>(gbuffer.width);
-  // One index per row: the split never depends on the thread count.
-  context.pool().parallel_for(static_cast<std::size_t>(gbuffer.height),
-                              [&](std::size_t row, int /*worker*/) {
-                                const int y = static_cast<int>(row);
-                                float* out_row = out + row * width;
-                                if (avx2) {
-                                  hbao_avx2::hbao_row(params, y, out_row);
-                                } else {
-                                  hbao_scalar::hbao_row(params, y, out_row);
-                                }
-                              });
+  const auto kernel = ao_detail::pick_kernel(context.simd(), &hbao_scalar::hbao_row,
+                                             &hbao_avx2::hbao_row, &hbao_avx512::hbao_row);
+  ao_detail::run_rows(context, gbuffer.width, gbuffer.height, kernel, params, ao.data());
   return Status();
 }
 

@@ -38,9 +38,9 @@ struct KernelParams {
   float direction_sin[kMaxDirections] = {};
   // The 4x4 noise tile laid out per row class (y & 3) for 8 lanes whose first x is a multiple
   // of 8, so lane l sits at x & 3 == l & 3.
-  float noise_cos[noise::kTileSize][8] = {};  // cos of the per-pixel rotation phi
-  float noise_sin[noise::kTileSize][8] = {};
-  float noise_jitter[noise::kTileSize][8] = {};  // first-step jitter in [0, 1)
+  float noise_cos[noise::kTileSize][noise::kMaxLanes] = {};  // cos of the per-pixel rotation phi
+  float noise_sin[noise::kTileSize][noise::kMaxLanes] = {};
+  float noise_jitter[noise::kTileSize][noise::kMaxLanes] = {};  // first-step jitter in [0, 1)
 };
 
 }  // namespace softao::hbao_detail
@@ -53,3 +53,7 @@ void hbao_row(const hbao_detail::KernelParams& params, int y, float* out_row);
 namespace softao::hbao_avx2 {
 void hbao_row(const hbao_detail::KernelParams& params, int y, float* out_row);
 }  // namespace softao::hbao_avx2
+
+namespace softao::hbao_avx512 {
+void hbao_row(const hbao_detail::KernelParams& params, int y, float* out_row);
+}  // namespace softao::hbao_avx512

@@ -10,6 +10,9 @@ namespace softao::noise {
 
 inline constexpr int kTileSize = 4;  // the noise repeats every 4 pixels in x and y
 inline constexpr int kTilePixels = kTileSize * kTileSize;
+// Per-lane noise rows are laid out for the widest SIMD path (AVX-512, 16 lanes); narrower paths
+// read the first 8. Lane l of a group whose first x is a multiple of 8 sits at x & 3 == l & 3.
+inline constexpr int kMaxLanes = 16;
 
 // Chris Wellons' "lowbias32" integer hash: full avalanche, cheap, no tables.
 constexpr std::uint32_t lowbias32(std::uint32_t x) {

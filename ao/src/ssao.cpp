@@ -48,7 +48,7 @@ void fill_kernel(ssao_detail::KernelParams& p) {
 // HBAO's (0..31).
 void fill_noise(ssao_detail::KernelParams& p) {
   for (int tile_y = 0; tile_y < noise::kTileSize; ++tile_y) {
-    for (int lane = 0; lane < 8; ++lane) {
+    for (int lane = 0; lane < noise::kMaxLanes; ++lane) {
       const auto i = static_cast<std::uint32_t>(noise::tile_index(lane, tile_y));
       const double angle = 2.0 * std::numbers::pi * static_cast<double>(noise::uniform(64 + i));
       p.noise_cos[tile_y][lane] = static_cast<float>(std::cos(angle));
@@ -96,19 +96,9 @@ Status compute_ssao(Context& context, const GBuffer& gbuffer, const Projection& 
   if (gbuffer.pixel_count() == 0) return Status();
 
   const ssao_detail::KernelParams params = make_params(gbuffer, projection, settings);
-  const bool avx2 = context.simd() == SimdPath::kAvx2;
-  float* out = ao.data();
-  const auto width = static_cast<std::size_t>(gbuffer.width);
-  context.pool().parallel_for(static_cast<std::size_t>(gbuffer.height),
-                              [&](std::size_t row, int /*worker*/) {
-                                const int y = static_cast<int>(row);
-                                float* out_row = out + row * width;
-                                if (avx2) {
-                                  ssao_avx2::ssao_row(params, y, out_row);
-                                } else {
-                                  ssao_scalar::ssao_row(params, y, out_row);
-                                }
-                              });
+  const auto kernel = ao_detail::pick_kernel(context.simd(), &ssao_scalar::ssao_row,
+                                             &ssao_avx2::ssao_row, &ssao_avx512::ssao_row);
+  ao_detail::run_rows(context, gbuffer.width, gbuffer.height, kernel, params, ao.data());
   return Status();
 }
 

@@ -1,8 +1,8 @@
 // softao — SSAO kernel, AVX2 path (this file alone is compiled with -mavx2 -mfma).
 #include <cstddef>
 
-#include "ssao_internal.hpp"
 #include "simd_avx2.hpp"
+#include "ssao_internal.hpp"
 
 namespace softao::ssao_avx2 {
 using namespace simd_avx2;

@@ -32,8 +32,8 @@ struct KernelParams {
   float kernel_y[kMaxSamples] = {};
   float kernel_z[kMaxSamples] = {};
   // 4x4 tile of rotation vectors (cos, sin, 0) per row class (y & 3), lane l at x & 3 == l & 3.
-  float noise_cos[noise::kTileSize][8] = {};
-  float noise_sin[noise::kTileSize][8] = {};
+  float noise_cos[noise::kTileSize][noise::kMaxLanes] = {};
+  float noise_sin[noise::kTileSize][noise::kMaxLanes] = {};
 };
 
 }  // namespace softao::ssao_detail
@@ -45,3 +45,7 @@ void ssao_row(const ssao_detail::KernelParams& params, int y, float* out_row);
 namespace softao::ssao_avx2 {
 void ssao_row(const ssao_detail::KernelParams& params, int y, float* out_row);
 }  // namespace softao::ssao_avx2
+
+namespace softao::ssao_avx512 {
+void ssao_row(const ssao_detail::KernelParams& params, int y, float* out_row);
+}  // namespace softao::ssao_avx512

@@ -1,8 +1,8 @@
 // softao — SSAO kernel, scalar reference path (any CPU).
 #include <cstddef>
 
-#include "ssao_internal.hpp"
 #include "simd_scalar.hpp"
+#include "ssao_internal.hpp"
 
 namespace softao::ssao_scalar {
 using namespace simd_scalar;

@@ -7,7 +7,15 @@
 namespace softao {
 
 std::string_view to_string(SimdPath path) {
-  return path == SimdPath::kAvx2 ? "avx2" : "scalar";
+  switch (path) {
+    case SimdPath::kAvx512:
+      return "avx512";
+    case SimdPath::kAvx2:
+      return "avx2";
+    case SimdPath::kScalar:
+      break;
+  }
+  return "scalar";
 }
 
 namespace {
@@ -26,7 +34,24 @@ bool detect_avx2() {
   return (b & bit_AVX2) != 0 && (b & bit_BMI) != 0 && (b & bit_BMI2) != 0;
 }
 
+bool detect_avx512() {
+  if (!cpu_has_avx2()) return false;
+  // The OS must also save the opmask and both halves of ZMM state (XCR0 bits 5, 6, 7).
+  unsigned xcr0_lo = 0, xcr0_hi = 0;
+  __asm__("xgetbv" : "=a"(xcr0_lo), "=d"(xcr0_hi) : "c"(0));
+  if ((xcr0_lo & 0xE6) != 0xE6) return false;
+  unsigned a = 0, b = 0, c = 0, d = 0;
+  if (!__get_cpuid_count(7, 0, &a, &b, &c, &d)) return false;
+  const unsigned needed = bit_AVX512F | bit_AVX512DQ | bit_AVX512BW | bit_AVX512VL;
+  return (b & needed) == needed;
+}
+
 }  // namespace
+
+bool cpu_has_avx512() {
+  static const bool has = detect_avx512();
+  return has;
+}
 
 bool cpu_has_avx2() {
   static const bool has = detect_avx2();
@@ -56,6 +81,11 @@ Status Context::create(const ContextOptions& options, std::unique_ptr<Context>& 
       if (!cpu_has_avx2())
         return Status::error("simd: avx2 was requested but this CPU lacks AVX2/FMA");
       path = SimdPath::kAvx2;
+      break;
+    case SimdRequest::kAvx512:
+      if (!cpu_has_avx512())
+        return Status::error("simd: avx512 was requested but this CPU lacks AVX-512 F/BW/DQ/VL");
+      path = SimdPath::kAvx512;
       break;
   }
   const int threads = options.threads == 0 ? hardware_threads() : options.threads;

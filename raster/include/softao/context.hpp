@@ -9,19 +9,25 @@
 
 namespace softao {
 
-enum class SimdRequest { kAuto, kAvx2, kScalar };
-enum class SimdPath { kScalar, kAvx2 };
+// kAuto is the contract's `--simd auto`: AVX2 where the CPU has it, else scalar (the contract's
+// stats report only those two for auto). AVX-512 is opt-in with kAvx512.
+enum class SimdRequest { kAuto, kAvx2, kScalar, kAvx512 };
+// kAvx512 runs the AO passes and the blur 16 lanes wide; the raster and shade kernels, written
+// around 8-pixel block rows, run their AVX2 variant on it.
+enum class SimdPath { kScalar, kAvx2, kAvx512 };
 
 std::string_view to_string(SimdPath path);
 
 // True when this CPU and OS support AVX2 and FMA (CPUID + XGETBV), checked once.
 bool cpu_has_avx2();
+// True when this CPU and OS also support AVX-512 F/BW/DQ/VL (ZMM and mask state saved).
+bool cpu_has_avx512();
 // Number of hardware threads (at least 1).
 int hardware_threads();
 
 struct ContextOptions {
   int threads = 0;                        // total compute threads incl. the caller; 0 = hardware
-  SimdRequest simd = SimdRequest::kAuto;  // kAvx2 on a CPU without it is an error
+  SimdRequest simd = SimdRequest::kAuto;  // kAvx2/kAvx512 on a CPU without it: an error
 };
 
 class Context {

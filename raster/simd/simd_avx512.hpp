@@ -1,0 +1,226 @@
+// softao — 16-lane SIMD types, AVX-512 implementation. Include only from *_avx512.cpp
+// translation units (compiled with -mavx512f -mavx512bw -mavx512dq -mavx512vl -mfma).
+//
+// The same interface as simd_scalar.hpp / simd_avx2.hpp, twice as wide, with every operation
+// rounding like its 8-lane twins (vminps/vmaxps NaN rules, ordered quiet compares, truncating
+// conversion), so a kernel whose lanes are independent gives bit-identical per-pixel results on
+// all three paths. Masks live in k-registers: select, masked loads and masked stores are single
+// instructions here, where AVX2 needs blends and vmaskmov.
+#pragma once
+#include <immintrin.h>
+
+#include <cstdint>
+
+namespace softao::simd_avx512 {
+
+inline constexpr int kLanes = 16;
+inline constexpr const char* kName = "avx512";
+
+struct vfloat {
+  __m512 v;
+};
+struct vint {
+  __m512i v;
+};
+struct vmask {
+  __mmask16 v;
+};
+
+inline vfloat splat(float a) {
+  return {_mm512_set1_ps(a)};
+}
+inline vint splat_i(std::int32_t a) {
+  return {_mm512_set1_epi32(a)};
+}
+inline vfloat iota_f() {
+  return {_mm512_setr_ps(0, 1, 2, 3, 4, 5, 6, 7, 8, 9, 10, 11, 12, 13, 14, 15)};
+}
+inline vint iota_i() {
+  return {_mm512_setr_epi32(0, 1, 2, 3, 4, 5, 6, 7, 8, 9, 10, 11, 12, 13, 14, 15)};
+}
+inline vfloat load(const float* p) {
+  return {_mm512_loadu_ps(p)};
+}
+inline vint load_i(const std::int32_t* p) {
+  return {_mm512_loadu_si512(p)};
+}
+// Sixteen uint16 values zero-extended to int32 lanes.
+inline vint load_u16(const std::uint16_t* p) {
+  return {_mm512_cvtepu16_epi32(_mm256_loadu_si256(reinterpret_cast<const __m256i*>(p)))};
+}
+inline void store(float* p, vfloat a) {
+  _mm512_storeu_ps(p, a.v);
+}
+inline void store_i(std::int32_t* p, vint a) {
+  _mm512_storeu_si512(p, a.v);
+}
+inline void store_masked(float* p, vmask m, vfloat a) {
+  _mm512_mask_storeu_ps(p, m.v, a.v);
+}
+inline void store_masked_i(std::int32_t* p, vmask m, vint a) {
+  _mm512_mask_storeu_epi32(p, m.v, a.v);
+}
+
+inline vfloat operator+(vfloat a, vfloat b) {
+  return {_mm512_add_ps(a.v, b.v)};
+}
+inline vfloat operator-(vfloat a, vfloat b) {
+  return {_mm512_sub_ps(a.v, b.v)};
+}
+inline vfloat operator*(vfloat a, vfloat b) {
+  return {_mm512_mul_ps(a.v, b.v)};
+}
+inline vfloat operator/(vfloat a, vfloat b) {
+  return {_mm512_div_ps(a.v, b.v)};
+}
+inline vfloat min(vfloat a, vfloat b) {
+  return {_mm512_min_ps(a.v, b.v)};
+}
+inline vfloat max(vfloat a, vfloat b) {
+  return {_mm512_max_ps(a.v, b.v)};
+}
+inline vfloat fma(vfloat a, vfloat b, vfloat c) {
+  return {_mm512_fmadd_ps(a.v, b.v, c.v)};
+}
+inline vfloat sqrt(vfloat a) {
+  return {_mm512_sqrt_ps(a.v)};
+}
+inline vfloat abs(vfloat a) {
+  return {_mm512_castsi512_ps(
+      _mm512_and_si512(_mm512_castps_si512(a.v), _mm512_set1_epi32(0x7FFFFFFF)))};
+}
+inline vfloat round(vfloat a) {
+  return {_mm512_roundscale_ps(a.v, _MM_FROUND_TO_NEAREST_INT | _MM_FROUND_NO_EXC)};
+}
+inline vfloat floor(vfloat a) {
+  return {_mm512_roundscale_ps(a.v, _MM_FROUND_TO_NEG_INF | _MM_FROUND_NO_EXC)};
+}
+
+inline vmask operator<(vfloat a, vfloat b) {
+  return {_mm512_cmp_ps_mask(a.v, b.v, _CMP_LT_OQ)};
+}
+inline vmask operator<=(vfloat a, vfloat b) {
+  return {_mm512_cmp_ps_mask(a.v, b.v, _CMP_LE_OQ)};
+}
+inline vmask operator>(vfloat a, vfloat b) {
+  return {_mm512_cmp_ps_mask(a.v, b.v, _CMP_GT_OQ)};
+}
+inline vmask operator>=(vfloat a, vfloat b) {
+  return {_mm512_cmp_ps_mask(a.v, b.v, _CMP_GE_OQ)};
+}
+inline vmask operator==(vfloat a, vfloat b) {
+  return {_mm512_cmp_ps_mask(a.v, b.v, _CMP_EQ_OQ)};
+}
+inline vmask is_finite(vfloat a) {  // |a| < inf, false for NaN
+  return {_mm512_cmp_ps_mask(abs(a).v, _mm512_set1_ps(__builtin_inff()), _CMP_LT_OQ)};
+}
+
+inline vmask operator&(vmask a, vmask b) {
+  return {static_cast<__mmask16>(a.v & b.v)};
+}
+inline vmask operator|(vmask a, vmask b) {
+  return {static_cast<__mmask16>(a.v | b.v)};
+}
+inline vmask operator!(vmask a) {
+  return {static_cast<__mmask16>(~a.v)};
+}
+inline vmask andnot(vmask a, vmask b) {
+  return {static_cast<__mmask16>(~a.v & b.v)};
+}
+inline vmask mask_first(int n) {
+  if (n <= 0) return {0};
+  if (n >= kLanes) return {0xFFFF};
+  return {static_cast<__mmask16>((1u << n) - 1u)};
+}
+inline int bits(vmask a) {
+  return static_cast<int>(a.v);
+}
+inline bool any(vmask a) {
+  return a.v != 0;
+}
+inline bool all(vmask a) {
+  return a.v == 0xFFFF;
+}
+
+inline vfloat select(vmask m, vfloat a, vfloat b) {
+  return {_mm512_mask_blend_ps(m.v, b.v, a.v)};
+}
+inline vint select(vmask m, vint a, vint b) {
+  return {_mm512_mask_blend_epi32(m.v, b.v, a.v)};
+}
+
+inline vint operator+(vint a, vint b) {
+  return {_mm512_add_epi32(a.v, b.v)};
+}
+inline vint operator-(vint a, vint b) {
+  return {_mm512_sub_epi32(a.v, b.v)};
+}
+inline vint operator*(vint a, vint b) {
+  return {_mm512_mullo_epi32(a.v, b.v)};
+}
+inline vint operator&(vint a, vint b) {
+  return {_mm512_and_si512(a.v, b.v)};
+}
+inline vint operator|(vint a, vint b) {
+  return {_mm512_or_si512(a.v, b.v)};
+}
+inline vint operator^(vint a, vint b) {
+  return {_mm512_xor_si512(a.v, b.v)};
+}
+inline vint shr_logical(vint a, int n) {
+  return {_mm512_srli_epi32(a.v, static_cast<unsigned>(n))};
+}
+inline vint shl(vint a, int n) {
+  return {_mm512_slli_epi32(a.v, static_cast<unsigned>(n))};
+}
+inline vint min_i(vint a, vint b) {
+  return {_mm512_min_epi32(a.v, b.v)};
+}
+inline vint max_i(vint a, vint b) {
+  return {_mm512_max_epi32(a.v, b.v)};
+}
+inline vmask operator>(vint a, vint b) {
+  return {_mm512_cmpgt_epi32_mask(a.v, b.v)};
+}
+inline vmask operator<(vint a, vint b) {
+  return {_mm512_cmplt_epi32_mask(a.v, b.v)};
+}
+inline vmask operator==(vint a, vint b) {
+  return {_mm512_cmpeq_epi32_mask(a.v, b.v)};
+}
+inline vmask ge_zero(vint a) {
+  return {_mm512_cmpge_epi32_mask(a.v, _mm512_setzero_si512())};
+}
+
+inline vfloat to_float(vint a) {
+  return {_mm512_cvtepi32_ps(a.v)};
+}
+inline vint to_int_trunc(vfloat a) {
+  return {_mm512_cvttps_epi32(a.v)};
+}
+inline vfloat bitcast_f(vint a) {
+  return {_mm512_castsi512_ps(a.v)};
+}
+inline vint bitcast_i(vfloat a) {
+  return {_mm512_castps_si512(a.v)};
+}
+
+// base[idx] for active lanes, 0 for inactive ones (inactive indices are never read).
+inline vfloat gather(const float* base, vint idx, vmask active) {
+  return {_mm512_mask_i32gather_ps(_mm512_setzero_ps(), active.v, idx.v, base, 4)};
+}
+inline vint gather_i(const std::int32_t* base, vint idx, vmask active) {
+  return {_mm512_mask_i32gather_epi32(_mm512_setzero_si512(), active.v, idx.v, base, 4)};
+}
+inline float lane(vfloat a, int i) {
+  alignas(64) float t[kLanes];
+  _mm512_store_ps(t, a.v);
+  return t[i];
+}
+inline std::int32_t lane(vint a, int i) {
+  alignas(64) std::int32_t t[kLanes];
+  _mm512_store_si512(t, a.v);
+  return t[i];
+}
+
+}  // namespace softao::simd_avx512
