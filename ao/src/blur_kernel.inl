@@ -40,19 +40,20 @@ inline vfloat fetch(const float* row, int start, int width) {
   }
 }
 
-// 2^-y for y in [0, kCutoff], branch-free, from +, *, round and exponent bits only (Cephes
-// exp2f polynomial on [-0.5, 0.5], relative error ~2e-7), so both SIMD paths round identically;
-// 2^-0 is exactly 1.
+// 2^-y for y in [0, kCutoff], branch-free, from FMA, round and exponent bits only (Cephes
+// exp2f polynomial on [-0.5, 0.5], relative error ~2e-7), so every SIMD path rounds
+// identically; 2^-0 is exactly 1. Horner steps are explicit FMAs: half the instructions of
+// a multiply and an add, and one rounding each.
 inline vfloat exp2_negative(vfloat y) {
   const vfloat n = round(y);
   const vfloat f = n - y;  // in [-0.5, 0.5]
   vfloat poly = splat(1.535336188319500e-4f);
-  poly = poly * f + splat(1.339887440266574e-3f);
-  poly = poly * f + splat(9.618437357674640e-3f);
-  poly = poly * f + splat(5.550332471162809e-2f);
-  poly = poly * f + splat(2.402264791363012e-1f);
-  poly = poly * f + splat(6.931472028550421e-1f);
-  poly = poly * f + splat(1.0f);
+  poly = fma(poly, f, splat(1.339887440266574e-3f));
+  poly = fma(poly, f, splat(9.618437357674640e-3f));
+  poly = fma(poly, f, splat(5.550332471162809e-2f));
+  poly = fma(poly, f, splat(2.402264791363012e-1f));
+  poly = fma(poly, f, splat(6.931472028550421e-1f));
+  poly = fma(poly, f, splat(1.0f));
   const vfloat two_to_minus_n = bitcast_f(shl(splat_i(127) - to_int_trunc(n), 23));
   return poly * two_to_minus_n;
 }
