@@ -27,6 +27,7 @@ function(softao_add_test name label)
 endfunction()
 
 softao_add_test(test_raster "raster;threads" test_raster.cpp)
+softao_add_test(test_raster_fastpath "raster;threads" test_raster_fastpath.cpp)
 softao_add_test(test_threads "threads" test_threads.cpp)
 softao_add_test(test_camera "camera" test_camera.cpp)
 softao_add_test(test_metrics "ao" test_metrics.cpp)

@@ -3,6 +3,7 @@
 #pragma once
 #include <immintrin.h>
 
+#include <cstddef>
 #include <cstdint>
 
 namespace softao::simd_avx2 {
@@ -213,6 +214,79 @@ inline std::int32_t lane(vint a, int i) {
   alignas(32) std::int32_t t[8];
   _mm256_store_si256(reinterpret_cast<__m256i*>(t), a.v);
   return t[i];
+}
+
+// ---- additions for the raster resolve and the shading pass --------------------------------
+
+// Eight 4-float records, transposed: out[c] lane i = base[4 * idx[i] + c] for active lanes, 0 for
+// inactive ones (their records are never read). Eight 128-bit loads and a 4x4 transpose per
+// half: cheaper than four gathers on Zen.
+inline void gather_records4(const float* base, vint idx, vmask active, vfloat out[4]) {
+  alignas(32) std::int32_t id[8];
+  _mm256_store_si256(reinterpret_cast<__m256i*>(id), idx.v);
+  const int m = _mm256_movemask_ps(active.v);
+  __m128 r[8];
+  for (int i = 0; i < 8; ++i) {
+    const float* record = base + 4 * static_cast<std::size_t>(static_cast<std::uint32_t>(id[i]));
+    r[i] = (m == 0xFF || ((m >> i) & 1) != 0) ? _mm_loadu_ps(record) : _mm_setzero_ps();
+  }
+  const __m256 t0 = _mm256_insertf128_ps(_mm256_castps128_ps256(r[0]), r[4], 1);
+  const __m256 t1 = _mm256_insertf128_ps(_mm256_castps128_ps256(r[1]), r[5], 1);
+  const __m256 t2 = _mm256_insertf128_ps(_mm256_castps128_ps256(r[2]), r[6], 1);
+  const __m256 t3 = _mm256_insertf128_ps(_mm256_castps128_ps256(r[3]), r[7], 1);
+  const __m256 a = _mm256_unpacklo_ps(t0, t1);  // x0 x1 y0 y1 | x4 x5 y4 y5
+  const __m256 b = _mm256_unpackhi_ps(t0, t1);  // z0 z1 w0 w1 | z4 z5 w4 w5
+  const __m256 c = _mm256_unpacklo_ps(t2, t3);  // x2 x3 y2 y3 | x6 x7 y6 y7
+  const __m256 d = _mm256_unpackhi_ps(t2, t3);  // z2 z3 w2 w3 | z6 z7 w6 w7
+  out[0].v = _mm256_shuffle_ps(a, c, _MM_SHUFFLE(1, 0, 1, 0));
+  out[1].v = _mm256_shuffle_ps(a, c, _MM_SHUFFLE(3, 2, 3, 2));
+  out[2].v = _mm256_shuffle_ps(b, d, _MM_SHUFFLE(1, 0, 1, 0));
+  out[3].v = _mm256_shuffle_ps(b, d, _MM_SHUFFLE(3, 2, 3, 2));
+}
+// The low 16 bits of lanes [0, n) to p[0], ..., p[n - 1]; p[n..7] are not touched.
+inline void store_u16_first(std::uint16_t* p, vint a, int n) {
+  const __m128i low16 = _mm_set1_epi32(0xFFFF);
+  const __m128i lo = _mm_and_si128(_mm256_castsi256_si128(a.v), low16);
+  const __m128i hi = _mm_and_si128(_mm256_extracti128_si256(a.v, 1), low16);
+  const __m128i packed = _mm_packus_epi32(lo, hi);
+  if (n >= 8) {
+    _mm_storeu_si128(reinterpret_cast<__m128i*>(p), packed);
+    return;
+  }
+  alignas(16) std::uint16_t t[8];
+  _mm_store_si128(reinterpret_cast<__m128i*>(t), packed);
+  for (int i = 0; i < n; ++i) p[i] = t[i];
+}
+// The smallest lane (lanes must not be NaN; the sign of a zero result may differ by path).
+inline float reduce_min(vfloat a) {
+  __m128 m = _mm_min_ps(_mm256_castps256_ps128(a.v), _mm256_extractf128_ps(a.v, 1));
+  m = _mm_min_ps(m, _mm_movehl_ps(m, m));
+  m = _mm_min_ss(m, _mm_shuffle_ps(m, m, 1));
+  return _mm_cvtss_f32(m);
+}
+// The low three bytes of lanes [0, n) to p[0 .. 3n): packed r | g << 8 | b << 16 pixels as RGB.
+inline void store_rgb24_first(std::uint8_t* p, vint a, int n) {
+  // Drop every fourth byte within each 128-bit half: 12 packed bytes per half.
+  const __m256i pack = _mm256_setr_epi8(0, 1, 2, 4, 5, 6, 8, 9, 10, 12, 13, 14, -1, -1, -1, -1, 0,
+                                        1, 2, 4, 5, 6, 8, 9, 10, 12, 13, 14, -1, -1, -1, -1);
+  const __m256i packed = _mm256_shuffle_epi8(a.v, pack);
+  const __m128i lo = _mm256_castsi256_si128(packed), hi = _mm256_extracti128_si256(packed, 1);
+  if (n >= 8) {
+    // 16 bytes at p (the last 4 are rewritten below), then exactly 12 bytes at p + 12.
+    _mm_storeu_si128(reinterpret_cast<__m128i*>(p), lo);
+    _mm_storel_epi64(reinterpret_cast<__m128i*>(p + 12), hi);
+    const std::int32_t tail = _mm_extract_epi32(hi, 2);
+    __builtin_memcpy(p + 20, &tail, sizeof tail);
+    return;
+  }
+  alignas(16) std::uint8_t t[32];
+  _mm_store_si128(reinterpret_cast<__m128i*>(t), lo);
+  _mm_storeu_si128(reinterpret_cast<__m128i*>(t + 12), hi);
+  for (int i = 0; i < 3 * n; ++i) p[i] = t[i];
+}
+// The first lane, as a scalar.
+inline std::int32_t first_lane(vint a) {
+  return _mm256_cvtsi256_si32(a.v);
 }
 
 }  // namespace softao::simd_avx2

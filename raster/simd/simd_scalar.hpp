@@ -300,6 +300,40 @@ inline std::int32_t lane(vint a, int i) {
   return a.v[i];
 }
 
+// ---- additions for the raster resolve and the shading pass --------------------------------
+
+// Eight 4-float records, transposed: out[c] lane i = base[4 * idx[i] + c] for active lanes, 0 for
+// inactive ones (their records are never read).
+inline void gather_records4(const float* base, vint idx, vmask active, vfloat out[4]) {
+  for (int c = 0; c < 4; ++c) {
+    SOFTAO_LANES out[c].v[i] =
+        active.v[i] ? base[4 * static_cast<std::size_t>(static_cast<std::uint32_t>(idx.v[i])) + c]
+                    : 0.0f;
+  }
+}
+// The low 16 bits of lanes [0, n) to p[0], ..., p[n - 1]; p[n..7] are not touched.
+inline void store_u16_first(std::uint16_t* p, vint a, int n) {
+  for (int i = 0; i < n && i < 8; ++i) p[i] = static_cast<std::uint16_t>(a.v[i]);
+}
+// The smallest lane (lanes must not be NaN; the sign of a zero result may differ by path).
+inline float reduce_min(vfloat a) {
+  float r = a.v[0];
+  for (int i = 1; i < 8; ++i) r = a.v[i] < r ? a.v[i] : r;
+  return r;
+}
+// The low three bytes of lanes [0, n) to p[0 .. 3n): packed r | g << 8 | b << 16 pixels as RGB.
+inline void store_rgb24_first(std::uint8_t* p, vint a, int n) {
+  for (int i = 0; i < n && i < 8; ++i) {
+    p[3 * i] = static_cast<std::uint8_t>(a.v[i]);
+    p[3 * i + 1] = static_cast<std::uint8_t>(a.v[i] >> 8);
+    p[3 * i + 2] = static_cast<std::uint8_t>(a.v[i] >> 16);
+  }
+}
+// The first lane, as a scalar.
+inline std::int32_t first_lane(vint a) {
+  return a.v[0];
+}
+
 #undef SOFTAO_LANES
 
 }  // namespace softao::simd_scalar

@@ -88,10 +88,11 @@ struct Chunk {
   std::uint32_t first_id = 0;  // global id of setups[0]: ids are dense over the frame
 };
 
-// Every binned piece's attributes, planar and indexed by global id (for gathers in resolve).
+// Every binned piece's attributes as 4-float records indexed by global id: normal x, y, z and
+// the material id's bits. One 128-bit load per pixel fetches all four channels in resolve.
 struct FlatAttributes {
-  std::vector<float> normal_x, normal_y, normal_z;
-  std::vector<std::int32_t> material;
+  static constexpr std::size_t kRecord = 4;
+  std::vector<float> records;
 };
 
 // The raster targets: padded to whole tiles so kernels never bounds-check rows.
@@ -106,6 +107,15 @@ struct RasterTargets {
   float clear_inv_w = 0.0f;  // 1/far: the strict depth test then rejects everything beyond far
 };
 
+// The resolve's destination rows (stride = width); null channels are not resolved.
+struct ResolveOutputs {
+  float* depth = nullptr;
+  float* normal_x = nullptr;
+  float* normal_y = nullptr;
+  float* normal_z = nullptr;
+  std::uint16_t* material = nullptr;
+};
+
 // Kernel entry points, one set per instruction set (tile_kernel_scalar.cpp / _avx2.cpp).
 struct Kernels {
   // Transforms positions [begin, end) (AoS float3, mesh space) by the 3×4 row-major view×world
@@ -117,9 +127,10 @@ struct Kernels {
   // The same, also counting covered pixel centres into targets.fragments (diagnostics).
   void (*raster_tile_counting)(const std::vector<Chunk>& chunks, int tx, int ty,
                                RasterTargets& targets);
-  // Resolves tile (tx, ty) into linear depth and, where the pointers are non-null, normals.
+  // Resolves tile (tx, ty) into linear depth and, where the pointers are non-null, normals and
+  // material ids.
   void (*resolve_tile)(const RasterTargets& targets, const FlatAttributes& attributes, int tx,
-                       int ty, float* depth, float* normal_x, float* normal_y, float* normal_z);
+                       int ty, const ResolveOutputs& out);
 };
 
 const Kernels& scalar_kernels();

@@ -4,6 +4,7 @@
 #include <algorithm>
 #include <chrono>
 #include <cmath>
+#include <cstring>
 
 #include "raster_internal.hpp"
 #include "setup.hpp"
@@ -70,6 +71,7 @@ struct Rasterizer::Impl {
   void prepare_instances(const Scene& scene, const Camera& camera);
   void transform(const ScreenMapping& mapping);
   void resolve(const GBufferChannels& channels, GBuffer& out);
+  void resolve_fragments(int tx, int ty, std::uint16_t* fragments) const;
 };
 
 void Rasterizer::Impl::prepare_instances(const Scene& scene, const Camera& camera) {
@@ -139,32 +141,34 @@ void Rasterizer::Impl::resolve(const GBufferChannels& channels, GBuffer& out) {
   } else {
     out.fragments.clear();
   }
+  ResolveOutputs dst;
+  dst.depth = out.depth.data();
+  if (channels.normals) {
+    dst.normal_x = out.normal_x.data();
+    dst.normal_y = out.normal_y.data();
+    dst.normal_z = out.normal_z.data();
+  }
+  if (channels.materials) dst.material = out.material.data();
   const std::size_t tile_count = static_cast<std::size_t>(targets.tiles_x) * targets.tiles_y;
   context.pool().parallel_for(tile_count, [&](std::size_t tile, int) {
     const int tx = static_cast<int>(tile % targets.tiles_x),
               ty = static_cast<int>(tile / targets.tiles_x);
-    kernels.resolve_tile(targets, attributes, tx, ty, out.depth.data(),
-                         channels.normals ? out.normal_x.data() : nullptr,
-                         channels.normals ? out.normal_y.data() : nullptr,
-                         channels.normals ? out.normal_z.data() : nullptr);
-    if (!channels.materials && !channels.fragments) return;
-    const bool written = targets.tile_written[tile] != 0;
-    const int x0 = tx * kTileSize, y0 = ty * kTileSize;
-    const int x1 = std::min(x0 + kTileSize, w), y1 = std::min(y0 + kTileSize, h);
-    for (int y = y0; y < y1; ++y) {
-      const std::size_t src = static_cast<std::size_t>(y) * targets.stride;
-      const std::size_t dst = static_cast<std::size_t>(y) * w;
-      for (int x = x0; x < x1; ++x) {
-        const std::uint32_t id = written ? targets.ids[src + x] : kBackgroundId;
-        if (channels.materials) {
-          out.material[dst + x] = id == kBackgroundId
-                                      ? kNoMaterial
-                                      : static_cast<std::uint16_t>(attributes.material[id]);
-        }
-        if (channels.fragments) out.fragments[dst + x] = written ? targets.fragments[src + x] : 0;
-      }
-    }
+    kernels.resolve_tile(targets, attributes, tx, ty, dst);
+    if (channels.fragments) resolve_fragments(tx, ty, out.fragments.data());
   });
+}
+
+// Diagnostics only: the per-pixel fragment counts, copied to tight rows.
+void Rasterizer::Impl::resolve_fragments(int tx, int ty, std::uint16_t* fragments) const {
+  const int w = targets.width;
+  const bool written = targets.tile_written[static_cast<std::size_t>(ty) * targets.tiles_x + tx];
+  const int x0 = tx * kTileSize, y0 = ty * kTileSize;
+  const int x1 = std::min(x0 + kTileSize, w), y1 = std::min(y0 + kTileSize, targets.height);
+  for (int y = y0; y < y1; ++y) {
+    const std::size_t src = static_cast<std::size_t>(y) * targets.stride;
+    const std::size_t dst = static_cast<std::size_t>(y) * w;
+    for (int x = x0; x < x1; ++x) fragments[dst + x] = written ? targets.fragments[src + x] : 0;
+  }
 }
 
 Rasterizer::Rasterizer(Context& context) : impl_(std::make_unique<Impl>(context)) {}
@@ -249,19 +253,17 @@ Status Rasterizer::render(const Scene& scene, const Camera& camera, int width, i
     return Status::error("scene: more than 2^31 triangle pieces survive clipping");
   // Attributes become planar and dense, indexed by global id, for the resolve's gathers.
   FlatAttributes& fa = im.attributes;
-  fa.normal_x.resize(ids);
-  fa.normal_y.resize(ids);
-  fa.normal_z.resize(ids);
-  fa.material.resize(ids);
+  fa.records.resize(FlatAttributes::kRecord * ids);
   im.context.pool().parallel_for(chunk_count, [&](std::size_t c, int) {
     const Chunk& chunk = im.chunks[c];
-    for (std::size_t k = 0; k < chunk.attributes.size(); ++k) {
-      const TriangleAttributes& a = chunk.attributes[k];
-      const std::size_t id = chunk.first_id + k;
-      fa.normal_x[id] = a.normal[0];
-      fa.normal_y[id] = a.normal[1];
-      fa.normal_z[id] = a.normal[2];
-      fa.material[id] = static_cast<std::int32_t>(a.material);
+    float* record = fa.records.data() + FlatAttributes::kRecord * chunk.first_id;
+    for (const TriangleAttributes& a : chunk.attributes) {
+      const auto material = static_cast<std::int32_t>(a.material);
+      record[0] = a.normal[0];
+      record[1] = a.normal[1];
+      record[2] = a.normal[2];
+      std::memcpy(&record[3], &material, sizeof material);
+      record += FlatAttributes::kRecord;
     }
   });
   stats.bin_ms = elapsed_ms(start);

@@ -81,6 +81,22 @@ struct GroupInput {
   const std::uint16_t* material;
 };
 
+// Base colours of 8 pixels (0 where unlit). Material regions are large, so when all 8 pixels
+// share one material its colour is read once instead of gathered.
+inline void base_colours(const KernelParams& p, vint material, vmask lit, vfloat base[3]) {
+  const std::int32_t first = first_lane(material);
+  if (all(lit & (material == splat_i(first)))) {
+    base[0] = splat(p.base_r[first]);
+    base[1] = splat(p.base_g[first]);
+    base[2] = splat(p.base_b[first]);
+    return;
+  }
+  const vint id = select(lit, material, splat_i(0));
+  base[0] = gather(p.base_r, id, lit);
+  base[1] = gather(p.base_g, id, lit);
+  base[2] = gather(p.base_b, id, lit);
+}
+
 // Packed r | g << 8 | b << 16 sRGB of 8 pixels starting at column x0.
 inline vint shade_group(const KernelParams& p, const GroupInput& in, int x0, float ray_y) {
   const vint material = load_u16(in.material);
@@ -102,14 +118,14 @@ inline vint shade_group(const KernelParams& p, const GroupInput& in, int x0, flo
   const vfloat specular = select(diffuse > splat(0.0f), highlight, splat(0.0f));
   const vfloat k_a = in.ao ? load(in.ao) : splat(1.0f);
 
-  const vint id = select(lit, material, splat_i(0));
-  const vfloat base[3] = {gather(p.base_r, id, lit), gather(p.base_g, id, lit),
-                         gather(p.base_b, id, lit)};
+  vfloat base[3];
+  base_colours(p, material, lit, base);
   vint packed = splat_i(0);
   for (int channel = 0; channel < 3; ++channel) {
     const vfloat light_color = splat(p.light_color[channel]);
-    const vfloat colour = base[channel] * (splat(p.ambient[channel]) * k_a + light_color * diffuse) +
-                         light_color * specular;
+    const vfloat colour =
+        base[channel] * (splat(p.ambient[channel]) * k_a + light_color * diffuse) +
+        light_color * specular;
     const vint encoded = gather_i(p.srgb, srgb_index(colour), mask_first(kLanes));
     packed = packed | shl(encoded, 8 * channel);
   }
@@ -117,14 +133,7 @@ inline vint shade_group(const KernelParams& p, const GroupInput& in, int x0, flo
 }
 
 void write_pixels(std::uint8_t* row, int x0, int count, vint packed) {
-  alignas(32) std::int32_t pixels[kLanes];
-  store_i(pixels, packed);
-  for (int k = 0; k < count; ++k) {
-    std::uint8_t* px = row + 3 * (x0 + k);
-    px[0] = static_cast<std::uint8_t>(pixels[k]);
-    px[1] = static_cast<std::uint8_t>(pixels[k] >> 8);
-    px[2] = static_cast<std::uint8_t>(pixels[k] >> 16);
-  }
+  store_rgb24_first(row + 3 * x0, packed, count);
 }
 
 }  // namespace

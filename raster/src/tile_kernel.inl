@@ -62,17 +62,93 @@ inline void transform_vertices(const float* positions, std::size_t count, const 
   }
 }
 
-// ---- tile rasterization ---------------------------------------------------------------------
-
 inline std::int64_t floor_div_subpixel(std::int64_t value) {
   return value >> kSubpixelBits;
 }
 
+// ---- hierarchical Z -------------------------------------------------------------------------
+
+inline constexpr int kBlocksPerSide = kTileSize / kBlockSize;
+
+// Per 8×8 block of the tile being rasterized, a lower bound of its stored 1/w (its farthest
+// depth). Where every depth a triangle computes over a block is at most that bound, the strict
+// `>` test fails on every pixel, so the block is skipped: the buffers stay bit-identical. A block
+// written since its bound was taken is marked dirty and re-read before its next use.
+struct TileHiZ {
+  float farthest[kBlocksPerSide * kBlocksPerSide];
+  std::uint64_t dirty = 0;
+  int tile_x0 = 0, tile_y0 = 0;
+};
+
+inline void hiz_clear(TileHiZ& hiz, int tile_x0, int tile_y0, float clear_depth) {
+  for (float& f : hiz.farthest) f = clear_depth;
+  hiz.dirty = 0;
+  hiz.tile_x0 = tile_x0;
+  hiz.tile_y0 = tile_y0;
+}
+
+inline float hiz_block(TileHiZ& hiz, const RasterTargets& targets, int block) {
+  const std::uint64_t bit = std::uint64_t{1} << block;
+  if ((hiz.dirty & bit) != 0) {
+    const std::size_t stride = targets.stride;
+    const float* p =
+        targets.inv_w.data() +
+        static_cast<std::size_t>(hiz.tile_y0 + (block / kBlocksPerSide) * kBlockSize) * stride +
+        static_cast<std::size_t>(hiz.tile_x0 + (block % kBlocksPerSide) * kBlockSize);
+    vfloat m = load(p);
+    for (int r = 1; r < kBlockSize; ++r) m = min(m, load(p + r * stride));
+    hiz.farthest[block] = reduce_min(m);
+    hiz.dirty &= ~bit;
+  }
+  return hiz.farthest[block];
+}
+
+// Index of the block holding tile-local pixel (x, y).
+inline int hiz_index(int x, int y) {
+  return (y / kBlockSize) * kBlocksPerSide + x / kBlockSize;
+}
+
+inline double magnitude(double v) {
+  return v < 0.0 ? -v : v;  // NaN stays NaN, and a NaN bound never skips anything
+}
+
+// Upper bound of every depth the kernels compute for pixels [0, cols] × [0, rows] from a block or
+// span whose double plane value at pixel (0, 0) is `start`: the exact maximum plus 2^-20 of the
+// magnitudes involved. That is 16 times the worst rounding of the float per-lane evaluation (a
+// few operations at 2^-24 each), with slack for the kernel starting up to 16 pixels away from
+// where `start` was taken (its double rounding is below 2^-33 of those magnitudes) and an
+// absolute term for flush-to-zero.
+inline double depth_upper_bound(double start, double dx, double dy, int cols, int rows) {
+  const double reach = (dx > 0.0 ? dx * cols : 0.0) + (dy > 0.0 ? dy * rows : 0.0);
+  const double size = magnitude(start) + magnitude(dx) * (cols + 16) + magnitude(dy) * (rows + 16);
+  return start + reach + size * 0x1p-20 + 0x1p-100;
+}
+
+// True when the triangle's pixels [x0, x1] × [y0, y1] (tile-clamped) all lie in blocks whose
+// stored depth is provably at least every depth it computes there.
+inline bool hiz_occluded(TileHiZ& hiz, const RasterTargets& targets, const TriangleSetup& t, int x0,
+                         int y0, int x1, int y1) {
+  const double start = t.depth_origin + t.depth_dx * x0 + t.depth_dy * y0;
+  const double bound = depth_upper_bound(start, t.depth_dx, t.depth_dy, x1 - x0, y1 - y0);
+  const int bx0 = (x0 - hiz.tile_x0) / kBlockSize, bx1 = (x1 - hiz.tile_x0) / kBlockSize;
+  const int by0 = (y0 - hiz.tile_y0) / kBlockSize, by1 = (y1 - hiz.tile_y0) / kBlockSize;
+  for (int by = by0; by <= by1; ++by) {
+    for (int bx = bx0; bx <= bx1; ++bx) {
+      if (!(bound <= static_cast<double>(hiz_block(hiz, targets, by * kBlocksPerSide + bx))))
+        return false;
+    }
+  }
+  return true;
+}
+
+// ---- tile rasterization ---------------------------------------------------------------------
+
 // One 8×8 block of one triangle. Edges that cover the whole block are skipped per row; the others
-// are evaluated exactly in int32 (see ScreenMapping's guard band for the bounds).
+// are evaluated exactly in int32 (see ScreenMapping's guard band for the bounds). Without
+// fragment counting, blocks hidden behind the hierarchical Z are skipped.
 template <bool kCountFragments>
 inline void raster_block(const TriangleSetup& t, int bx, int by, int x0, int x1, int y0, int y1,
-                         std::uint32_t id, RasterTargets& targets) {
+                         std::uint32_t id, RasterTargets& targets, TileHiZ& hiz) {
   vint edge_row[3];
   vint edge_dy[3];
   int crossing = 0;
@@ -95,6 +171,12 @@ inline void raster_block(const TriangleSetup& t, int bx, int by, int x0, int x1,
   }
 
   const double depth_block = t.depth_origin + t.depth_dx * bx + t.depth_dy * by;
+  const int block = hiz_index(bx - hiz.tile_x0, by - hiz.tile_y0);
+  if constexpr (!kCountFragments) {
+    const double bound =
+        depth_upper_bound(depth_block, t.depth_dx, t.depth_dy, kBlockSize - 1, kBlockSize - 1);
+    if (bound <= static_cast<double>(hiz_block(hiz, targets, block))) return;
+  }
   const vfloat depth_lanes = iota_f() * splat(static_cast<float>(t.depth_dx));
   const float depth_step_y = static_cast<float>(t.depth_dy);
   const float depth_base = static_cast<float>(depth_block);
@@ -107,6 +189,7 @@ inline void raster_block(const TriangleSetup& t, int bx, int by, int x0, int x1,
   const int j0 = y0 > by ? y0 - by : 0;
   const int j1 = y1 < by + kBlockSize - 1 ? y1 - by : kBlockSize - 1;
   for (int c = 0; c < crossing; ++c) edge_row[c] = edge_row[c] + edge_dy[c] * splat_i(j0);
+  bool wrote = false;
   for (int j = j0; j <= j1; ++j) {
     const int y = by + j;
     {
@@ -128,17 +211,19 @@ inline void raster_block(const TriangleSetup& t, int bx, int by, int x0, int x1,
         const vmask pass = covered & (depth > load(depth_ptr));
         store(depth_ptr, select(pass, depth, load(depth_ptr)));
         store(id_ptr, select(pass, id_lanes, load(id_ptr)));
+        wrote = true;
       }
     }
     for (int c = 0; c < crossing; ++c) edge_row[c] = edge_row[c] + edge_dy[c];
   }
+  if (wrote) hiz.dirty |= std::uint64_t{1} << block;
 }
 
 // Rows y0..y1 of a narrow triangle, as one 8-pixel span per row starting at span_x. Narrow
 // triangles have x deltas under 8 pixels, which bounds every edge value in the span to int32.
 template <bool kCountFragments>
 inline void raster_span_rows(const TriangleSetup& t, int span_x, int x0, int x1, int y0, int y1,
-                             std::uint32_t id, RasterTargets& targets) {
+                             std::uint32_t id, RasterTargets& targets, TileHiZ& hiz) {
   vint edge[3];
   vint edge_dy[3];
   for (int e = 0; e < 3; ++e) {
@@ -156,6 +241,7 @@ inline void raster_span_rows(const TriangleSetup& t, int span_x, int x0, int x1,
   const vint lane_x = iota_i() + splat_i(span_x);
   const vmask in_x = (lane_x > splat_i(x0 - 1)) & (lane_x < splat_i(x1 + 1));
   const vfloat id_lanes = bitcast_f(splat_i(static_cast<std::int32_t>(id)));
+  unsigned block_rows = 0;  // bit r: a row of block row r was written
   for (int y = y0; y <= y1; ++y) {
     const vmask covered = in_x & ge_zero(edge[0]) & ge_zero(edge[1]) & ge_zero(edge[2]);
     if (any(covered)) {
@@ -175,10 +261,17 @@ inline void raster_span_rows(const TriangleSetup& t, int span_x, int x0, int x1,
       const vmask pass = covered & (depth > stored);
       store(depth_ptr, select(pass, depth, stored));
       store(id_ptr, select(pass, id_lanes, load(id_ptr)));
+      block_rows |= 1u << ((y - hiz.tile_y0) / kBlockSize);
     }
     edge[0] = edge[0] + edge_dy[0];
     edge[1] = edge[1] + edge_dy[1];
     edge[2] = edge[2] + edge_dy[2];
+  }
+  // The written pixels lie in columns [x0, x1]: at most two blocks per block row.
+  const int bx0 = (x0 - hiz.tile_x0) / kBlockSize, bx1 = (x1 - hiz.tile_x0) / kBlockSize;
+  for (unsigned r = block_rows; r != 0; r &= r - 1) {
+    const int by = __builtin_ctz(r);
+    for (int bx = bx0; bx <= bx1; ++bx) hiz.dirty |= std::uint64_t{1} << (by * kBlocksPerSide + bx);
   }
 }
 
@@ -202,6 +295,8 @@ inline void raster_tile(const std::vector<Chunk>& chunks, int tx, int ty, Raster
       if constexpr (kCountFragments) targets.fragments[row + x] = 0;
     }
   }
+  TileHiZ hiz;
+  hiz_clear(hiz, tile_x0, tile_y0, clear_depth);
 
   for (const Chunk& chunk : chunks) {
     for (std::uint32_t k = chunk.bin_start[tile]; k < chunk.bin_start[tile + 1]; ++k) {
@@ -212,15 +307,19 @@ inline void raster_tile(const std::vector<Chunk>& chunks, int tx, int ty, Raster
       const int x1 = t.max_x < tile_x0 + kTileSize - 1 ? t.max_x : tile_x0 + kTileSize - 1;
       const int y1 = t.max_y < tile_y0 + kTileSize - 1 ? t.max_y : tile_y0 + kTileSize - 1;
       const std::uint32_t id = chunk.first_id + local;
+      // Fragment counts include hidden pixels, so only the plain kernel uses the hierarchical Z.
+      if constexpr (!kCountFragments) {
+        if (hiz_occluded(hiz, targets, t, x0, y0, x1, y1)) continue;
+      }
       if (t.narrow) {
         // At most 8 pixels wide: one 8-lane span per row, kept inside this tile.
         const int span_x = x0 < tile_x0 + kTileSize - kLanes ? x0 : tile_x0 + kTileSize - kLanes;
-        raster_span_rows<kCountFragments>(t, span_x, x0, x1, y0, y1, id, targets);
+        raster_span_rows<kCountFragments>(t, span_x, x0, x1, y0, y1, id, targets, hiz);
         continue;
       }
       for (int by = y0 & ~(kBlockSize - 1); by <= y1; by += kBlockSize) {
         for (int bx = x0 & ~(kBlockSize - 1); bx <= x1; bx += kBlockSize) {
-          raster_block<kCountFragments>(t, bx, by, x0, x1, y0, y1, id, targets);
+          raster_block<kCountFragments>(t, bx, by, x0, x1, y0, y1, id, targets, hiz);
         }
       }
     }
@@ -229,11 +328,29 @@ inline void raster_tile(const std::vector<Chunk>& chunks, int tx, int ty, Raster
 
 // ---- resolve ------------------------------------------------------------------------------
 
-// Linear depth = 1 / (1/w) and gathered face normals for one tile; background gets 0. Output
-// rows are tight (stride = width): the last group of a row is stored masked, since the next
-// row's pixels may belong to another thread's tile.
+// Normals and material bits of 8 pixels from their attribute records. Neighbouring pixels mostly
+// show the same triangle, so when all 8 ids agree one record is read and broadcast.
+inline void fetch_attributes(const FlatAttributes& attributes, vint id, vmask drawn,
+                             vfloat out[4]) {
+  const float* records = attributes.records.data();
+  const std::int32_t first = first_lane(id);
+  if (all(drawn & (id == splat_i(first)))) {
+    const float* r = records + FlatAttributes::kRecord * static_cast<std::uint32_t>(first);
+    for (int c = 0; c < 4; ++c) out[c] = splat(r[c]);
+    return;
+  }
+  if (!any(drawn)) {
+    for (int c = 0; c < 4; ++c) out[c] = splat(0.0f);
+    return;
+  }
+  gather_records4(records, id, drawn, out);
+}
+
+// Linear depth = 1 / (1/w), face normals and material ids for one tile; background gets 0 (and
+// kNoMaterial). Output rows are tight (stride = width): the last group of a row is stored
+// masked, since the next row's pixels may belong to another thread's tile.
 inline void resolve_tile(const RasterTargets& targets, const FlatAttributes& attributes, int tx,
-                         int ty, float* depth, float* normal_x, float* normal_y, float* normal_z) {
+                         int ty, const ResolveOutputs& out) {
   const int width = targets.width;
   const int x0 = tx * kTileSize, y0 = ty * kTileSize;
   const int x1 = x0 + kTileSize < width ? x0 + kTileSize : width;
@@ -241,6 +358,8 @@ inline void resolve_tile(const RasterTargets& targets, const FlatAttributes& att
   const bool written =
       targets.tile_written[static_cast<std::size_t>(ty) * targets.tiles_x + tx] != 0;
   const vint background = splat_i(static_cast<std::int32_t>(kBackgroundId));
+  const vint no_material = splat_i(0xFFFF);
+  const bool want_attributes = out.normal_x != nullptr || out.material != nullptr;
   for (int y = y0; y < y1; ++y) {
     const std::size_t src = static_cast<std::size_t>(y) * targets.stride;
     const std::size_t dst = static_cast<std::size_t>(y) * width;
@@ -251,11 +370,18 @@ inline void resolve_tile(const RasterTargets& targets, const FlatAttributes& att
                   : background;
       const vmask drawn = !(id == background);
       const vfloat inv_w = written ? load(targets.inv_w.data() + src + x) : splat(1.0f);
-      store_masked(depth + dst + x, lanes, select(drawn, splat(1.0f) / inv_w, splat(0.0f)));
-      if (normal_x != nullptr) {
-        store_masked(normal_x + dst + x, lanes, gather(attributes.normal_x.data(), id, drawn));
-        store_masked(normal_y + dst + x, lanes, gather(attributes.normal_y.data(), id, drawn));
-        store_masked(normal_z + dst + x, lanes, gather(attributes.normal_z.data(), id, drawn));
+      store_masked(out.depth + dst + x, lanes, select(drawn, splat(1.0f) / inv_w, splat(0.0f)));
+      if (!want_attributes) continue;
+      vfloat a[4];
+      fetch_attributes(attributes, id, drawn, a);
+      if (out.normal_x != nullptr) {
+        store_masked(out.normal_x + dst + x, lanes, a[0]);
+        store_masked(out.normal_y + dst + x, lanes, a[1]);
+        store_masked(out.normal_z + dst + x, lanes, a[2]);
+      }
+      if (out.material != nullptr) {
+        store_u16_first(out.material + dst + x, select(drawn, bitcast_i(a[3]), no_material),
+                        x1 - x);
       }
     }
   }

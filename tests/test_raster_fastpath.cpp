@@ -1,0 +1,294 @@
+// The raster and shading fast paths against their plain counterparts: the hierarchical-Z skip
+// (on without fragment counting, off with it), the record-based resolve of normals and
+// materials, and the shading pass's shared-material and packed-RGB paths. Each must leave every
+// output bit-identical.
+#include <catch2/catch.hpp>
+
+#include <algorithm>
+#include <cmath>
+#include <cstring>
+#include <random>
+
+#include "softao/rasterizer.hpp"
+#include "softao/shade.hpp"
+#include "test_util.hpp"
+
+using namespace softao;
+
+namespace {
+
+Camera origin_camera(double znear, double zfar, double fov = 60.0) {
+  Camera c;
+  c.eye = {0, 0, 0};
+  c.target = {0, 0, -1};
+  c.up = {0, 1, 0};
+  c.fov_y_deg = fov;
+  c.znear = znear;
+  c.zfar = zfar;
+  return c;
+}
+
+GBuffer render(const Scene& scene, const Camera& camera, int w, int h, int threads,
+               SimdRequest simd, bool fragments) {
+  auto context = test::make_context(threads, simd);
+  Rasterizer rasterizer(*context);
+  GBuffer g;
+  RasterStats stats;
+  GBufferChannels channels;
+  channels.normals = channels.materials = true;
+  channels.fragments = fragments;
+  const Status status = rasterizer.render(scene, camera, w, h, channels, g, stats);
+  INFO(status.message());
+  REQUIRE(status.ok());
+  return g;
+}
+
+bool same_bits(const std::vector<float>& a, const std::vector<float>& b) {
+  return a.size() == b.size() && std::memcmp(a.data(), b.data(), a.size() * sizeof(float)) == 0;
+}
+
+void require_identical(const GBuffer& a, const GBuffer& b) {
+  REQUIRE(same_bits(a.depth, b.depth));
+  REQUIRE(same_bits(a.normal_x, b.normal_x));
+  REQUIRE(same_bits(a.normal_y, b.normal_y));
+  REQUIRE(same_bits(a.normal_z, b.normal_z));
+  REQUIRE(a.material == b.material);
+}
+
+// Every triangle its own mesh and material, so a pixel's material names the triangle it shows.
+struct Soup {
+  Scene scene;
+  std::vector<glm::vec3> corners;  // 3 per triangle, in material order
+  void add(glm::vec3 a, glm::vec3 b, glm::vec3 c) {
+    Material m;
+    m.double_sided = true;
+    scene.materials.push_back(m);
+    Mesh mesh;
+    mesh.positions = {a, b, c};
+    mesh.indices = {0, 1, 2};
+    mesh.material = static_cast<std::uint32_t>(scene.materials.size() - 1);
+    scene.meshes.push_back(mesh);
+    scene.instances.push_back(
+        {static_cast<std::uint32_t>(scene.meshes.size() - 1), glm::dmat4(1.0)});
+    corners.insert(corners.end(), {a, b, c});
+  }
+};
+
+// Layers of overlapping triangles, drawn front to back and back to front, so the hierarchical
+// Z has hidden blocks to skip; some layers sit 1 ulp of 1/w in front of one already drawn, and
+// some are exact copies (ties, which the strict test rejects).
+Soup layered_soup(unsigned seed) {
+  std::mt19937 rng(seed);
+  std::uniform_real_distribution<float> u(-1.0f, 1.0f);
+  Soup soup;
+  for (int layer = 0; layer < 40; ++layer) {
+    const bool front_to_back = layer < 20;
+    const float step = 0.2f * static_cast<float>(front_to_back ? layer : layer - 20);
+    const float z = front_to_back ? -2.0f - step : -10.0f + step;
+    for (int t = 0; t < 60; ++t) {
+      const glm::vec3 c(u(rng) * 2.5f, u(rng) * 1.5f, z + 0.3f * u(rng));
+      const float s = std::pow(10.0f, u(rng) * 0.8f - 0.6f);
+      // Half of them steeply tilted, so they cut through their neighbours.
+      const float tilt = t % 2 == 0 ? 0.2f : 4.0f;
+      const glm::vec3 a = c + glm::vec3(u(rng), u(rng), tilt * u(rng)) * s;
+      const glm::vec3 b = c + glm::vec3(u(rng), u(rng), tilt * u(rng)) * s;
+      const glm::vec3 d = c + glm::vec3(u(rng), u(rng), tilt * u(rng)) * s;
+      soup.add(a, b, d);
+      if (t % 7 == 0) soup.add(a, b, d);  // an exact tie
+      if (t % 11 == 0) {
+        // The same plane pushed towards the eye by one float step at every vertex.
+        auto nearer = [](glm::vec3 p) { return glm::vec3(p.x, p.y, std::nextafter(p.z, 0.0f)); };
+        soup.add(nearer(a), nearer(b), nearer(d));
+      }
+    }
+  }
+  // A few screen-filling planes, the nearest last, over everything.
+  for (float z : {-12.0f, -3.0f, -1.5f}) {
+    soup.add({-40, -40, z}, {40, -40, z}, {0, 40, z});
+  }
+  return soup;
+}
+
+// The face normal setup computes (view = world here: the camera sits at the origin).
+glm::vec3 face_normal(const glm::vec3* c) {
+  const glm::dvec3 p0(c[0]), p1(c[1]), p2(c[2]);
+  glm::dvec3 n = glm::cross(p1 - p0, p2 - p0);
+  const double length = glm::length(n);
+  n = (length > 0.0 && std::isfinite(length)) ? n / length : glm::dvec3(0, 0, 1);
+  if (glm::dot(n, -p0) < 0.0) n = -n;
+  return glm::vec3(n);
+}
+
+}  // namespace
+
+TEST_CASE("hierarchical Z leaves every buffer bit-identical to rasterizing without it",
+          "[raster][threads]") {
+  const Soup soup = layered_soup(5);
+  const Camera cam = origin_camera(0.5, 20.0);
+  // Fragment counting turns the hierarchical Z off (hidden pixels are counted too).
+  const GBuffer reference = render(soup.scene, cam, 331, 203, 1, SimdRequest::kScalar, true);
+  std::size_t covered = 0;
+  for (float d : reference.depth) covered += d > 0.0f;
+  REQUIRE(covered == reference.pixel_count());
+  for (SimdRequest simd : test::available_simd()) {
+    for (int threads : {1, 2, 7}) {
+      INFO("simd " << static_cast<int>(simd) << " threads " << threads);
+      require_identical(render(soup.scene, cam, 331, 203, threads, simd, false), reference);
+      require_identical(render(soup.scene, cam, 331, 203, threads, simd, true), reference);
+    }
+  }
+}
+
+TEST_CASE("resolved normals and materials are those of the triangle at each pixel", "[raster]") {
+  // Strips 1 to 5 pixels wide with edges between pixel centres, each a tilted quad of its own
+  // material, some left out: 8-pixel groups mix triangles and background in every pattern.
+  const int size = 203;  // a partial group at every row end
+  std::mt19937 rng(3);
+  Soup soup;
+  std::vector<int> expected(static_cast<std::size_t>(size) * size, -1);  // material per pixel
+  // World point of image position (sx, sy) (pixels, y down) at depth -z, 90° square view.
+  auto at = [&](double sx, double sy, float z) {
+    return glm::vec3(static_cast<float>((sx * 2.0 / size - 1.0) * -double(z)),
+                     static_cast<float>((1.0 - sy * 2.0 / size) * -double(z)), z);
+  };
+  for (int band = 0; band < 4; ++band) {
+    const int y0 = band * 50, y1 = band == 3 ? size : y0 + 50;
+    for (int x0 = 0; x0 < size;) {
+      const int x1 = std::min(size, x0 + 1 + static_cast<int>(rng() % 5));
+      if (rng() % 4 != 0) {
+        const float z = -2.0f - 0.01f * static_cast<float>(rng() % 50);
+        const int m = static_cast<int>(soup.scene.materials.size());
+        soup.add(at(x0, y0, z), at(x0, y1, z), at(x1, y0, z));
+        soup.add(at(x1, y0, z), at(x0, y1, z), at(x1, y1, z));
+        for (int y = y0; y < y1; ++y) {
+          for (int x = x0; x < x1; ++x) {
+            // The two triangles share the diagonal: either material is right there.
+            const bool second = (x + 0.5 - x0) * (y1 - y0) + (y + 0.5 - y0) * (x1 - x0) >
+                                static_cast<double>(x1 - x0) * (y1 - y0);
+            expected[static_cast<std::size_t>(y) * size + x] = m + (second ? 1 : 0);
+          }
+        }
+      }
+      x0 = x1;
+    }
+  }
+  const Camera cam = origin_camera(0.5, 20.0, 90.0);
+  for (SimdRequest simd : test::available_simd()) {
+    INFO("simd " << static_cast<int>(simd));
+    const GBuffer g = render(soup.scene, cam, size, size, 2, simd, false);
+    std::size_t mismatches = 0;
+    for (std::size_t i = 0; i < g.pixel_count(); ++i) {
+      const int want = expected[i];
+      if (want < 0) {
+        mismatches += g.material[i] != kNoMaterial || g.depth[i] != 0.0f || g.normal_x[i] != 0.0f ||
+                      g.normal_y[i] != 0.0f || g.normal_z[i] != 0.0f;
+        continue;
+      }
+      const int m = g.material[i];
+      // On a quad's diagonal snapping may pick either half; both have the same normal.
+      if (m != want && m != (want % 2 == 0 ? want + 1 : want - 1)) {
+        ++mismatches;
+        continue;
+      }
+      const glm::vec3 n = face_normal(&soup.corners[3 * static_cast<std::size_t>(m)]);
+      mismatches += g.normal_x[i] != n.x || g.normal_y[i] != n.y || g.normal_z[i] != n.z;
+    }
+    REQUIRE(mismatches == 0);
+  }
+}
+
+namespace {
+
+// A synthetic G-buffer: smooth normals, materials from `material_of`, varying AO.
+template <typename MaterialOf>
+GBuffer synthetic_gbuffer(int w, int h, MaterialOf material_of) {
+  GBuffer g;
+  g.width = w;
+  g.height = h;
+  const std::size_t n = g.pixel_count();
+  g.depth.assign(n, 1.0f);
+  g.normal_x.resize(n);
+  g.normal_y.resize(n);
+  g.normal_z.resize(n);
+  g.material.resize(n);
+  for (int y = 0; y < h; ++y) {
+    for (int x = 0; x < w; ++x) {
+      const std::size_t i = static_cast<std::size_t>(y) * w + x;
+      const glm::vec3 v = glm::normalize(glm::vec3(std::sin(0.05f * static_cast<float>(x)),
+                                                   std::cos(0.07f * static_cast<float>(y)), 1.0f));
+      g.normal_x[i] = v.x;
+      g.normal_y[i] = v.y;
+      g.normal_z[i] = v.z;
+      g.material[i] = material_of(x, y);
+    }
+  }
+  return g;
+}
+
+std::vector<std::uint8_t> shade_image(const GBuffer& g, const Scene& scene,
+                                      const std::vector<float>& ao, SimdRequest simd) {
+  auto context = test::make_context(2, simd);
+  Projection projection;
+  projection.width = g.width;
+  projection.height = g.height;
+  std::vector<std::uint8_t> rgb(static_cast<std::size_t>(3) * g.width * g.height + 7, 0xAB);
+  ImageView<std::uint8_t> view{rgb.data(), g.width, g.height,
+                               static_cast<std::size_t>(3) * g.width};
+  const Status status = shade(*context, g, projection, scene, ao.data(), ShadeSettings{}, view);
+  INFO(status.message());
+  REQUIRE(status.ok());
+  return rgb;
+}
+
+}  // namespace
+
+TEST_CASE("shading is byte-identical for shared and mixed materials and on every SIMD path",
+          "[raster]") {
+  // Materials 0 and 1 have the same colour, 2 another: a row of 0s takes the shared-material
+  // path, alternating 0/1 the gather, and both must give the same bytes.
+  Scene scene;
+  for (glm::vec4 c : {glm::vec4(0.8f, 0.5f, 0.2f, 1), glm::vec4(0.8f, 0.5f, 0.2f, 1),
+                      glm::vec4(0.1f, 0.9f, 0.4f, 1)}) {
+    Material m;
+    m.base_color = c;
+    scene.materials.push_back(m);
+  }
+  const int w = 203, h = 37;  // 203 = 25 * 8 + 3: a partial group on every row
+  std::vector<float> ao(static_cast<std::size_t>(w) * h);
+  for (std::size_t i = 0; i < ao.size(); ++i) ao[i] = 0.2f + 0.8f * static_cast<float>(i % 97) / 96;
+  // Runs of 13 pixels (not a multiple of 8) and scattered background pixels.
+  auto shared = [](int x, int y) -> std::uint16_t {
+    if (y % 5 == 4 || (7 * x + y) % 23 == 0) return kNoMaterial;
+    return (x / 13) % 3 == 2 ? 2 : 0;
+  };
+  auto mixed = [&](int x, int y) -> std::uint16_t {
+    const std::uint16_t m = shared(x, y);
+    return m == 0 ? static_cast<std::uint16_t>(x % 2) : m;
+  };
+  const GBuffer a = synthetic_gbuffer(w, h, shared);
+  const GBuffer b = synthetic_gbuffer(w, h, mixed);
+  const std::vector<std::uint8_t> reference = shade_image(a, scene, ao, SimdRequest::kScalar);
+  // Nothing past the image is written.
+  for (std::size_t i = static_cast<std::size_t>(3) * w * h; i < reference.size(); ++i)
+    REQUIRE(reference[i] == 0xAB);
+  // Each pixel as in an image of its material alone (no 8-pixel group there mixes materials).
+  std::vector<std::vector<std::uint8_t>> alone;
+  for (std::uint16_t m : {std::uint16_t{0}, std::uint16_t{2}}) {
+    alone.push_back(shade_image(synthetic_gbuffer(w, h, [m](int, int) { return m; }), scene, ao,
+                                SimdRequest::kScalar));
+  }
+  std::size_t mismatches = 0;
+  for (std::size_t i = 0; i < a.pixel_count(); ++i) {
+    if (a.material[i] == kNoMaterial) continue;
+    const std::vector<std::uint8_t>& want = alone[a.material[i] == 0 ? 0 : 1];
+    mismatches += std::memcmp(&reference[3 * i], &want[3 * i], 3) != 0;
+  }
+  REQUIRE(mismatches == 0);
+  for (SimdRequest simd : test::available_simd()) {
+    INFO("simd " << static_cast<int>(simd));
+    REQUIRE(shade_image(a, scene, ao, simd) == reference);
+    REQUIRE(shade_image(b, scene, ao, simd) == reference);
+  }
+  // Background pixels carry the background colour, lit ones differ from it.
+  REQUIRE(reference[3 * 4 * w] != reference[3]);
+}
