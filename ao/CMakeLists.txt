@@ -16,6 +16,10 @@ add_library(softao_ao
   src/blur_avx512.cpp
   src/frame.cpp
   src/metrics.cpp
+  src/downsample.cpp
+  src/upsample.cpp
+  src/upsample_scalar.cpp
+  src/upsample_avx2.cpp
 )
 add_library(softao::ao ALIAS softao_ao)
 set_target_properties(softao_ao PROPERTIES OUTPUT_NAME softao_ao EXPORT_NAME ao

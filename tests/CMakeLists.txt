@@ -61,6 +61,10 @@ else()
 endif()
 softao_add_test(test_ao "ao" test_ao.cpp)
 softao_add_test(test_blur "ao" test_blur.cpp)
+# Half- and quarter-resolution AO; its CLI section runs the `softao` binary.
+softao_add_test(test_ao_resolution "ao" test_ao_resolution.cpp)
+target_compile_definitions(test_ao_resolution PRIVATE SOFTAO_CLI_PATH="$<TARGET_FILE:softao>")
+add_dependencies(test_ao_resolution softao)
 
 # Hostile input (glTF files, flags) and stiff numerics; also runs the `softao` binary.
 softao_add_test(test_hostile "hostile" test_hostile.cpp)

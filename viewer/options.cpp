@@ -306,6 +306,16 @@ const std::vector<FlagSpec>& flag_table() {
        [](auto f, auto v, RenderOptions& o) {
          return parse_float_in(f, v, non_negative(), o.unsharp_strength);
        }},
+      {"--ao-resolution", "", "RES",
+       "full, half, quarter: AO and blur at 1, 1/2 or 1/4 of the size, depth-aware upsample",
+       "full",
+       [](auto f, auto v, RenderOptions& o) {
+         return parse_choice<AoResolution>(f, v,
+                                           {{"full", AoResolution::kFull},
+                                            {"half", AoResolution::kHalf},
+                                            {"quarter", AoResolution::kQuarter}},
+                                           o.ao_resolution);
+       }},
       {"--blur", "", "MODE", "none, gaussian, bilateral", "bilateral (none for raytrace, baked)",
        [](auto f, auto v, RenderOptions& o) {
          BlurMode mode = BlurMode::kBilateral;
@@ -600,6 +610,18 @@ std::string_view to_string(BlurMode mode) {
       return "gaussian";
     case BlurMode::kBilateral:
       return "bilateral";
+  }
+  return "?";
+}
+
+std::string_view to_string(AoResolution resolution) {
+  switch (resolution) {
+    case AoResolution::kFull:
+      return "full";
+    case AoResolution::kHalf:
+      return "half";
+    case AoResolution::kQuarter:
+      return "quarter";
   }
   return "?";
 }

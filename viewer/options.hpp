@@ -42,6 +42,8 @@ struct RenderOptions {
   std::optional<BlurMode> blur;   // default bilateral, none for raytrace
   int blur_radius = 4;
   float blur_sharpness = 100.0f;  // extension
+  // extension: AO and blur at 1, 1/2 or 1/4 of the size (--ao-resolution)
+  AoResolution ao_resolution = AoResolution::kFull;
 
   int threads = 0;  // 0 = hardware threads
   SimdRequest simd = SimdRequest::kAuto;
@@ -99,6 +101,7 @@ std::string render_flags_help();
 
 std::string_view to_string(AoMode mode);
 std::string_view to_string(BlurMode mode);
+std::string_view to_string(AoResolution resolution);
 std::string_view to_string(SimdRequest request);
 
 }  // namespace softao::cli

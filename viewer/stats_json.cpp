@@ -96,6 +96,10 @@ std::string params_json(const RunStats& stats, const RenderOptions& options) {
     case AoMode::kBaked:
       break;
   }
+  // Effective: ray-traced and baked AO always run at full resolution.
+  const bool reduces =
+      stats.ao == AoMode::kHbao || stats.ao == AoMode::kSsao || stats.ao == AoMode::kUnsharp;
+  params.string("ao_resolution", to_string(reduces ? options.ao_resolution : AoResolution::kFull));
   params.string("blur", to_string(stats.blur))
       .integer("blur_radius", static_cast<std::uint64_t>(options.blur_radius))
       .number("blur_sharpness", options.blur_sharpness);
@@ -188,6 +192,8 @@ std::string stats_to_json(const RunStats& stats, const RenderOptions& options) {
       // Extras beyond the contract.
       .integer("triangles_culled", stats.counts.triangles_culled)
       .raw("raster_stages", stages.finish())
+      .ms("ao_downsample_ms", median_of(frames, [](const auto& f) { return f.ao_downsample_ms; }))
+      .ms("ao_upsample_ms", median_of(frames, [](const auto& f) { return f.ao_upsample_ms; }))
       .ms("load_ms", stats.load_ms)
       .string("mode", to_string(stats.ao))
       .raw("params", params_json(stats, options))

@@ -18,11 +18,28 @@ bool needs_normals(AoMode mode) {
   return mode == AoMode::kHbao || mode == AoMode::kSsao;
 }
 
+// The screen-space passes; ray-traced and baked AO always run at full resolution.
+bool reduces_resolution(AoMode mode) {
+  return mode == AoMode::kHbao || mode == AoMode::kSsao || mode == AoMode::kUnsharp;
+}
+
 std::string number(double v) {
   return std::to_string(v);
 }
 
 }  // namespace
+
+int ao_resolution_factor(AoResolution resolution) {
+  switch (resolution) {
+    case AoResolution::kFull:
+      return 1;
+    case AoResolution::kHalf:
+      return 2;
+    case AoResolution::kQuarter:
+      return 4;
+  }
+  return 1;
+}
 
 Status validate(const FrameSettings& s) {
   if (s.width < 1 || s.height < 1 || s.width > kMaxImageSide || s.height > kMaxImageSide) {
@@ -62,6 +79,11 @@ Status validate(const FrameSettings& s) {
     return Status::error("--samples: " + std::to_string(ao.raytrace_samples) +
                          " is not in [1, 65536] for raytrace");
   }
+  if (ao.resolution != AoResolution::kFull && ao.resolution != AoResolution::kHalf &&
+      ao.resolution != AoResolution::kQuarter) {
+    return Status::error("--ao-resolution: " + std::to_string(static_cast<int>(ao.resolution)) +
+                         " is not full, half or quarter");
+  }
   if (s.blur.radius < 0 || s.blur.radius > 64) {
     return Status::error("--blur-radius: " + std::to_string(s.blur.radius) + " is not in [0, 64]");
   }
@@ -100,6 +122,23 @@ Status Renderer::render(const Scene& scene, const FrameSettings& settings, Frame
   // AO runs for every mode but kNone (benchmarks time it without writing it); kNone costs nothing
   // unless the caller asked to see the all-ones term.
   bool have_ao = false;
+  const int factor = reduces_resolution(mode) ? ao_resolution_factor(settings.ao.resolution) : 1;
+  if (factor > 1) {
+    // The pass and the blur see only the reduced G-buffer; its depth and normals come from the
+    // full one alone, so the result does not depend on the other requested outputs.
+    start = std::chrono::steady_clock::now();
+    if (Status s = downsample_gbuffer(context_, result.gbuffer, factor, needs_normals(mode),
+                                      reduced_gbuffer_);
+        !s) {
+      return s;
+    }
+    timings.ao_downsample_ms = elapsed_ms(start);
+  }
+  const GBuffer& ao_gbuffer = factor > 1 ? reduced_gbuffer_ : result.gbuffer;
+  const Projection ao_projection =
+      factor > 1 ? reduced_projection(result.projection, ao_gbuffer.width, ao_gbuffer.height)
+                 : result.projection;
+  std::vector<float>& ao_target = factor > 1 ? reduced_ao_ : result.ao;
   start = std::chrono::steady_clock::now();
   switch (mode) {
     case AoMode::kNone:
@@ -111,7 +150,7 @@ Status Renderer::render(const Scene& scene, const FrameSettings& settings, Frame
     case AoMode::kHbao: {
       HbaoSettings hbao = settings.ao.hbao;
       hbao.radius = settings.ao.radius;
-      if (Status s = compute_hbao(context_, result.gbuffer, result.projection, hbao, result.ao); !s)
+      if (Status s = compute_hbao(context_, ao_gbuffer, ao_projection, hbao, ao_target); !s)
         return s;
       have_ao = true;
       break;
@@ -119,7 +158,7 @@ Status Renderer::render(const Scene& scene, const FrameSettings& settings, Frame
     case AoMode::kSsao: {
       SsaoSettings ssao = settings.ao.ssao;
       ssao.radius = settings.ao.radius;
-      if (Status s = compute_ssao(context_, result.gbuffer, result.projection, ssao, result.ao); !s)
+      if (Status s = compute_ssao(context_, ao_gbuffer, ao_projection, ssao, ao_target); !s)
         return s;
       have_ao = true;
       break;
@@ -127,11 +166,8 @@ Status Renderer::render(const Scene& scene, const FrameSettings& settings, Frame
     case AoMode::kUnsharp: {
       UnsharpSettings unsharp = settings.ao.unsharp;
       unsharp.radius = settings.ao.radius;
-      if (Status s =
-              compute_unsharp(context_, result.gbuffer, result.projection, unsharp, result.ao);
-          !s) {
+      if (Status s = compute_unsharp(context_, ao_gbuffer, ao_projection, unsharp, ao_target); !s)
         return s;
-      }
       have_ao = true;
       break;
     }
@@ -151,9 +187,23 @@ Status Renderer::render(const Scene& scene, const FrameSettings& settings, Frame
 
   if (have_ao && mode != AoMode::kNone && settings.blur.mode != BlurMode::kNone) {
     start = std::chrono::steady_clock::now();
-    if (Status s = blur_ao(context_, result.gbuffer, settings.blur, result.ao, blur_scratch_); !s)
-      return s;
+    BlurSettings blur = settings.blur;
+    // The same footprint in full-resolution pixels, but never less than one tap when asked.
+    blur.radius = (blur.radius + factor - 1) / factor;
+    if (Status s = blur_ao(context_, ao_gbuffer, blur, ao_target, blur_scratch_); !s) return s;
     timings.blur_ms = elapsed_ms(start);
+  }
+
+  if (factor > 1) {
+    start = std::chrono::steady_clock::now();
+    const float tolerance = upsample_depth_tolerance(result.projection, factor);
+    if (Status s = upsample_ao(context_, reduced_gbuffer_, reduced_ao_, result.gbuffer, result.ao,
+                               tolerance);
+        !s) {
+      return s;
+    }
+    timings.ao_upsample_ms = elapsed_ms(start);
+    timings.ao_ms += timings.ao_downsample_ms + timings.ao_upsample_ms;
   }
 
   if (settings.outputs.shaded) {

@@ -17,6 +17,7 @@
 #include "softao/gbuffer.hpp"
 #include "softao/image.hpp"
 #include "softao/rasterizer.hpp"
+#include "softao/resample.hpp"
 #include "softao/scene.hpp"
 #include "softao/shade.hpp"
 
@@ -26,6 +27,12 @@ namespace softao {
 // pixel's visible point; it runs through the RayTracedAo hook (softao::make_embree_baked_ao).
 enum class AoMode { kNone, kSsao, kHbao, kUnsharp, kRaytrace, kBaked };
 
+// The resolution the screen-space AO pass and its blur run at (see softao/resample.hpp).
+enum class AoResolution { kFull, kHalf, kQuarter };
+
+// 1, 2 or 4: the reduction factor per axis.
+int ao_resolution_factor(AoResolution resolution);
+
 struct AoSettings {
   AoMode mode = AoMode::kHbao;
   float radius = 1.0f;  // world units, shared by every mode
@@ -33,6 +40,14 @@ struct AoSettings {
   SsaoSettings ssao;    // likewise
   UnsharpSettings unsharp;
   int raytrace_samples = 64;  // rays per pixel for kRaytrace
+  // kHalf / kQuarter run HBAO, SSAO or unsharp masking and the blur on a G-buffer of
+  // ceil(W/f) x ceil(H/f) (f = 2 / 4; the nearest pixel of each block), with the blur radius
+  // scaled to ceil(radius / f), then upsample to W x H by bilinear x depth-similarity weights.
+  // The pass costs ~1/f^2, plus a downsample and an upsample (~3-7 ms each at 1080p, timed in
+  // ao_ms); detail narrower than about f pixels is smoothed. Sponza 1080p, HBAO 8x6 + bilateral:
+  // AO + blur 4x cheaper at half with MAE 0.0891 (full 0.0894), 12x at quarter with 0.0894.
+  // SSAO and unsharp lose accuracy (docs/ao.md). Ray-traced and baked AO ignore it.
+  AoResolution resolution = AoResolution::kFull;
 };
 
 // What the caller wants back. Depth is always available in the result.
@@ -54,8 +69,12 @@ struct FrameSettings {
 
 struct FrameTimings {
   double raster_ms = 0.0;  // transform + bin + raster + resolve
+  // With a reduced AoResolution ao_ms includes the downsample and the upsample (both also given
+  // on their own below) and blur_ms is the blur of the reduced buffer.
   double ao_ms = 0.0;
   double blur_ms = 0.0;
+  double ao_downsample_ms = 0.0;  // reduced AoResolution only (part of ao_ms)
+  double ao_upsample_ms = 0.0;    // reduced AoResolution only (part of ao_ms)
   double shade_ms = 0.0;
   double frame_ms = 0.0;  // everything from the loaded scene to finished buffers
   RasterStats raster;
@@ -103,6 +122,9 @@ class Renderer {
   Rasterizer rasterizer_;
   RayTracedAo* raytracer_ = nullptr;
   std::vector<float> blur_scratch_;
+  // Reduced-resolution AO (AoResolution != kFull), reused between frames.
+  GBuffer reduced_gbuffer_;
+  std::vector<float> reduced_ao_;
 };
 
 // Settings checks shared by the CLI and the library; messages name the flag.
