@@ -179,4 +179,41 @@ TEST_CASE("softao sweep on a tiny scene writes the table and plots", "[sweep][cl
   REQUIRE(WEXITSTATUS(again) == 0);
   CHECK(read_text(log).find("(cached,") != std::string::npos);
 }
+
+TEST_CASE("softao sweep --resolutions repeats the screen-space settings per AO resolution",
+          "[sweep][cli]") {
+  const std::string dir = softao::test::temp_path("sweep_resolutions");
+  std::filesystem::remove_all(dir);
+  const std::string log = dir + ".log";
+  const std::string base = std::string("'") + SOFTAO_CLI_PATH +
+                           "' sweep builtin:cornell --camera front --size 64x48 --threads 2"
+                           " --repeat 1 --reference-samples 64 --out-dir '" +
+                           dir + "'";
+  auto run = [&](const std::string& extra) {
+    const std::string command = base + " " + extra + " >'" + log + "' 2>'" + log + ".err'";
+    const int status = std::system(command.c_str());
+    REQUIRE(WIFEXITED(status));
+    return WEXITSTATUS(status);
+  };
+  REQUIRE(run("--modes unsharp,raytrace --resolutions full,half") == 0);
+  const std::vector<std::string> lines = split(read_text(dir + "/sweep.csv"), '\n');
+  // header + unsharp x {full, half} x 3 blurs + raytrace x 4 x 3 blurs (full only)
+  REQUIRE(lines.size() == 1 + 6 + 12);
+  const std::vector<std::string> header = split(lines[0], ',');
+  REQUIRE(header.back() == "resolution");
+  std::map<std::string, int> unsharp_rows;
+  for (std::size_t i = 1; i < lines.size(); ++i) {
+    const std::vector<std::string> f = split(lines[i], ',');
+    REQUIRE(f.size() == header.size());
+    if (f[0] == "unsharp") ++unsharp_rows[f.back()];
+    if (f[0] == "raytrace") CHECK(f.back() == "full");
+  }
+  CHECK(unsharp_rows["full"] == 3);
+  CHECK(unsharp_rows["half"] == 3);
+
+  CHECK(run("--resolutions full,eighth") != 0);
+  CHECK(read_text(log + ".err").find("--resolutions: 'eighth'") != std::string::npos);
+  CHECK(run("--ao-resolution half") != 0);
+  CHECK(read_text(log + ".err").find("--ao-resolution") != std::string::npos);
+}
 #endif

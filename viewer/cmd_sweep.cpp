@@ -51,6 +51,8 @@ constexpr const char* kSweepHelp =
     "                           (at least one frame) [default: 2]\n"
     "  --reference-samples N    rays per pixel of the reference, [1, 65536] [default: 1024]\n"
     "  --modes LIST             comma-separated subset of hbao,ssao,unsharp,raytrace [all]\n"
+    "  --resolutions LIST       AO resolutions of the screen-space modes, a subset of\n"
+    "                           full,half,quarter (ray tracing is always full) [default: full]\n"
     "  -q, --quiet              no progress line\n\n"
     "Render flags (see softao render --help) set the view and what every setting shares:\n"
     "--size, --eye/--target/--up/--camera/--fov/--near/--far, --radius, --angle-bias,\n"
@@ -65,6 +67,7 @@ struct SweepOptions {
   double max_seconds = kDefaultMaxSeconds;
   int reference_samples = kDefaultReferenceSamples;
   std::vector<std::string> modes = {"hbao", "ssao", "unsharp", "raytrace"};
+  std::vector<AoResolution> resolutions = {AoResolution::kFull};
   bool quiet = false;
 };
 
@@ -75,7 +78,8 @@ struct SweepSetting {
   int directions = 8;
   int steps = 6;
   int samples = 16;
-  SweepRow row;  // mode, params, blur names
+  AoResolution resolution = AoResolution::kFull;
+  SweepRow row;  // mode, params, blur, resolution names
 };
 
 // ---- parsing -------------------------------------------------------------------------------
@@ -126,8 +130,40 @@ std::optional<std::string> parse_modes(const std::string& text, std::vector<std:
   return std::nullopt;
 }
 
+const std::pair<AoResolution, const char*> kResolutionNames[] = {
+    {AoResolution::kFull, "full"},
+    {AoResolution::kHalf, "half"},
+    {AoResolution::kQuarter, "quarter"}};
+
+std::optional<std::string> parse_resolutions(const std::string& text,
+                                             std::vector<AoResolution>& out) {
+  out.clear();
+  std::stringstream list(text);
+  std::string name;
+  while (std::getline(list, name, ',')) {
+    const auto* it = std::find_if(std::begin(kResolutionNames), std::end(kResolutionNames),
+                                  [&](const auto& entry) { return name == entry.second; });
+    if (it == std::end(kResolutionNames)) {
+      return "--resolutions: '" + name + "' is not one of full, half, quarter";
+    }
+    if (std::find(out.begin(), out.end(), it->first) == out.end()) out.push_back(it->first);
+  }
+  if (out.empty()) return std::string("--resolutions: empty list");
+  return std::nullopt;
+}
+
+const char* resolution_name(AoResolution resolution) {
+  for (const auto& [value, name] : kResolutionNames) {
+    if (value == resolution) return name;
+  }
+  return "?";
+}
+
 // Flags the sweep sets itself, or outputs it does not write.
 std::optional<std::string> reject_render_flag(std::string_view name) {
+  if (name == "--ao-resolution") {
+    return std::string("sweep: --ao-resolution is what the sweep varies with --resolutions");
+  }
   if (name == "--ao" || name == "--samples" || name == "--blur" || name == "--directions" ||
       name == "--steps") {
     return "sweep: " + std::string(name) +
@@ -167,6 +203,9 @@ std::optional<std::string> parse(const Args& args, SweepOptions& options) {
     } else if (token.name == "--modes") {
       if (auto e = take_flag_value(args, i, token, value)) return e;
       if (auto e = parse_modes(value, options.modes)) return e;
+    } else if (token.name == "--resolutions") {
+      if (auto e = take_flag_value(args, i, token, value)) return e;
+      if (auto e = parse_resolutions(value, options.resolutions)) return e;
     } else if (arg.size() > 1 && arg[0] == '-') {
       if (auto e = reject_render_flag(token.name)) return e;
       std::optional<ParseError> error;
@@ -191,21 +230,28 @@ std::optional<std::string> parse(const Args& args, SweepOptions& options) {
 
 // ---- the settings ---------------------------------------------------------------------------
 
-std::vector<SweepSetting> make_settings(const std::vector<std::string>& modes) {
+// Every mode's parameter grid x blur, and the screen-space modes x resolution.
+std::vector<SweepSetting> make_settings(const std::vector<std::string>& modes,
+                                        const std::vector<AoResolution>& resolutions) {
   const std::pair<BlurMode, const char*> blurs[] = {{BlurMode::kNone, "none"},
                                                     {BlurMode::kGaussian, "gaussian"},
                                                     {BlurMode::kBilateral, "bilateral"}};
+  const std::vector<AoResolution> full_only = {AoResolution::kFull};
   std::vector<SweepSetting> out;
   auto add = [&](AoMode mode, const char* name, const std::string& params, auto&& configure) {
-    for (const auto& [blur, blur_name] : blurs) {
-      SweepSetting setting;
-      setting.mode = mode;
-      setting.blur = blur;
-      configure(setting);
-      setting.row.mode = name;
-      setting.row.params = params;
-      setting.row.blur = blur_name;
-      out.push_back(setting);
+    for (AoResolution resolution : mode == AoMode::kRaytrace ? full_only : resolutions) {
+      for (const auto& [blur, blur_name] : blurs) {
+        SweepSetting setting;
+        setting.mode = mode;
+        setting.blur = blur;
+        setting.resolution = resolution;
+        configure(setting);
+        setting.row.mode = name;
+        setting.row.params = params;
+        setting.row.blur = blur_name;
+        setting.row.resolution = resolution_name(resolution);
+        out.push_back(setting);
+      }
     }
   };
   for (const std::string& mode : modes) {
@@ -242,6 +288,7 @@ FrameSettings apply(const FrameSettings& base, const SweepSetting& setting) {
   s.ao.ssao.samples = setting.samples;
   s.ao.raytrace_samples = setting.samples;
   s.blur.mode = setting.blur;
+  s.ao.resolution = setting.resolution;
   s.outputs = FrameOutputs{};
   s.outputs.ao = true;
   return s;
@@ -509,7 +556,7 @@ int run_sweep(const Args& args) {
   }
   const double reference_seconds = elapsed_ms(reference_start) / 1000.0;
 
-  const std::vector<SweepSetting> settings = make_settings(options.modes);
+  const std::vector<SweepSetting> settings = make_settings(options.modes, options.resolutions);
   std::vector<SweepRow> rows;
   for (std::size_t i = 0; i < settings.size(); ++i) {
     SweepRow row = settings[i].row;

@@ -17,6 +17,7 @@ namespace softao::cli {
 std::string SweepRow::label() const {
   std::string text = mode;
   if (!params.empty() && params != "-") text += " " + params;
+  if (!resolution.empty() && resolution != "full") text += " " + resolution;
   return text + " " + blur;
 }
 
@@ -67,7 +68,7 @@ std::string format(const char* pattern, double value) {
 std::string sweep_csv(const std::vector<SweepRow>& rows) {
   std::ostringstream csv;
   csv << "mode,params,blur,ao_ms,ao_pass_ms,blur_ms,frame_ms,frames,mae,rmse,p99,max_abs,bias,"
-         "psnr,ssim,pareto\n";
+         "psnr,ssim,pareto,resolution\n";
   for (const SweepRow& row : rows) {
     const ErrorMetrics& e = row.error;
     csv << row.mode << ',' << row.params << ',' << row.blur << ',' << format("%.4f", row.ao_ms)
@@ -76,7 +77,7 @@ std::string sweep_csv(const std::vector<SweepRow>& rows) {
         << format("%.6g", e.rmse) << ',' << format("%.6g", e.p99) << ','
         << format("%.6g", e.max_abs) << ',' << format("%.6g", e.bias) << ','
         << format("%.6g", e.psnr) << ',' << format("%.6g", e.ssim) << ',' << (row.pareto ? 1 : 0)
-        << '\n';
+        << ',' << row.resolution << '\n';
   }
   return csv.str();
 }
@@ -345,7 +346,7 @@ void draw_series(Painter& p, const Frame& f, const std::vector<SweepRow>& rows) 
   std::map<std::string, std::vector<const SweepRow*>> groups;
   std::vector<std::string> order;
   for (const SweepRow& row : rows) {
-    const std::string key = row.mode + "|" + row.blur;
+    const std::string key = row.mode + "|" + row.blur + "|" + row.resolution;
     if (!groups.count(key)) order.push_back(key);
     groups[key].push_back(&row);
   }

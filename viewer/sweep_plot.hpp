@@ -14,15 +14,16 @@ struct SweepRow {
   std::string mode;    // hbao, ssao, unsharp, raytrace
   std::string params;  // hbao "8x6" (directions x steps), ssao "16" (kernel), raytrace "4spp", "-"
   std::string blur;    // none, gaussian, bilateral
-  double ao_ms = 0.0;  // median over the timed frames of AO + blur time
-  double ao_pass_ms = 0.0;  // median AO pass alone
-  double blur_ms = 0.0;     // median blur alone
-  double frame_ms = 0.0;    // median whole frame
-  int frames = 0;           // timed frames
-  ErrorMetrics error;       // against the reference, over pixels with depth > 0
-  bool pareto = false;      // on the Pareto front of (ao_ms, mae)
+  std::string resolution = "full";  // AO resolution: full, half, quarter
+  double ao_ms = 0.0;               // median over the timed frames of AO + blur time
+  double ao_pass_ms = 0.0;          // median AO pass alone
+  double blur_ms = 0.0;             // median blur alone
+  double frame_ms = 0.0;            // median whole frame
+  int frames = 0;                   // timed frames
+  ErrorMetrics error;               // against the reference, over pixels with depth > 0
+  bool pareto = false;              // on the Pareto front of (ao_ms, mae)
 
-  std::string label() const;  // "hbao 8x6 bilateral"
+  std::string label() const;  // "hbao 8x6 bilateral", "hbao 8x6 half bilateral"
 };
 
 // Marks the rows no other row beats in both ao_ms and mae (at least as good in both and
@@ -33,7 +34,7 @@ void mark_pareto_front(std::vector<SweepRow>& rows);
 std::optional<std::size_t> best_within_budget(const std::vector<SweepRow>& rows, double budget_ms);
 
 // Header: mode,params,blur,ao_ms,ao_pass_ms,blur_ms,frame_ms,frames,mae,rmse,p99,max_abs,bias,
-// psnr,ssim,pareto (psnr "inf" for an exact match).
+// psnr,ssim,pareto,resolution (psnr "inf" for an exact match).
 std::string sweep_csv(const std::vector<SweepRow>& rows);
 
 struct PlotText {
