@@ -20,6 +20,7 @@ add_library(softao_ao
   src/upsample.cpp
   src/upsample_scalar.cpp
   src/upsample_avx2.cpp
+  src/upsample_avx512.cpp
 )
 add_library(softao::ao ALIAS softao_ao)
 set_target_properties(softao_ao PROPERTIES OUTPUT_NAME softao_ao EXPORT_NAME ao

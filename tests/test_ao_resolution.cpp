@@ -515,20 +515,22 @@ TEST_CASE(
       all.outputs.shaded = true;
       all.outputs.normals = true;
       CHECK(render(scene, all, 2, SimdRequest::kScalar).result.ao == one.result.ao);
-      if (!cpu_has_avx2()) continue;
-      const Frame avx2 = render(scene, s, 1, SimdRequest::kAvx2);
-      float worst = 0.0f;
-      for (std::size_t i = 0; i < one.result.ao.size(); ++i) {
-        worst = std::max(worst, std::abs(one.result.ao[i] - avx2.result.ao[i]));
-      }
-      INFO("largest scalar/AVX2 difference " << worst);
-      CHECK(worst <= 1e-6f);
-      for (int threads : {2, 7}) {
-        CHECK(render(scene, s, threads, SimdRequest::kAvx2).result.ao == avx2.result.ao);
+      for (SimdRequest simd : test::vector_simd()) {
+        const Frame wide = render(scene, s, 1, simd);
+        float worst = 0.0f;
+        for (std::size_t i = 0; i < one.result.ao.size(); ++i) {
+          worst = std::max(worst, std::abs(one.result.ao[i] - wide.result.ao[i]));
+        }
+        INFO((simd == SimdRequest::kAvx512 ? "AVX-512" : "AVX2")
+             << ": largest difference from scalar " << worst);
+        CHECK(worst <= 1e-6f);
+        for (int threads : {2, 7}) {
+          CHECK(render(scene, s, threads, simd).result.ao == wide.result.ao);
+        }
       }
     }
   }
-  SECTION("the upsample kernel alone: scalar = AVX2 bit for bit") {
+  SECTION("the upsample kernel alone: scalar = AVX2 = AVX-512 bit for bit") {
     const GBuffer full = broken_gbuffer(203, 61);
     auto scalar = test::make_context(1, SimdRequest::kScalar);
     GBuffer reduced;
@@ -537,9 +539,9 @@ TEST_CASE(
     for (std::size_t i = 0; i < low.size(); ++i) low[i] = static_cast<float>(i % 17) / 16.0f;
     std::vector<float> a, b;
     REQUIRE(upsample_ao(*scalar, reduced, low, full, a, 0.05f).ok());
-    if (cpu_has_avx2()) {
-      auto avx2 = test::make_context(3, SimdRequest::kAvx2);
-      REQUIRE(upsample_ao(*avx2, reduced, low, full, b, 0.05f).ok());
+    for (SimdRequest simd : test::vector_simd()) {
+      auto wide = test::make_context(3, simd);
+      REQUIRE(upsample_ao(*wide, reduced, low, full, b, 0.05f).ok());
       CHECK(a == b);
     }
   }

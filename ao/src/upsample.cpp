@@ -74,9 +74,9 @@ Status upsample_ao(Context& context, const GBuffer& reduced, const std::vector<f
   params.column_right = right.data();
   params.column_fx = fx.data();
 
-  // Any path but scalar has an AVX2 unit (an AVX-512 context runs this 8-lane kernel too).
-  const auto kernel = context.simd() == SimdPath::kScalar ? &upsample_scalar::upsample_rows
-                                                          : &upsample_avx2::upsample_rows;
+  const auto kernel =
+      ao_detail::pick_kernel(context.simd(), &upsample_scalar::upsample_rows,
+                             &upsample_avx2::upsample_rows, &upsample_avx512::upsample_rows);
   const std::size_t per_worker = upsample_detail::scratch_floats(params);
   std::vector<float> scratch(per_worker * static_cast<std::size_t>(context.threads()));
   float* out = ao.data();

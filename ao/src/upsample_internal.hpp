@@ -49,3 +49,8 @@ namespace softao::upsample_avx2 {
 void upsample_rows(const upsample_detail::KernelParams& params, int y_begin, int y_end, float* out,
                    float* scratch);
 }  // namespace softao::upsample_avx2
+
+namespace softao::upsample_avx512 {
+void upsample_rows(const upsample_detail::KernelParams& params, int y_begin, int y_end, float* out,
+                   float* scratch);
+}  // namespace softao::upsample_avx512
