@@ -349,6 +349,9 @@ TEST_CASE("C: the printed command line reproduces the view exactly", "[view]") {
     apply_setting_action(state, Action::kAoSsao);
     apply_setting_action(state, Action::kSamplesDown);
   }
+  SECTION("at half AO resolution") {
+    state.settings.ao.resolution = AoResolution::kHalf;
+  }
 
   const std::string line = render_command_line(state, loaded.label);
   INFO(line);
@@ -376,6 +379,7 @@ TEST_CASE("C: the printed command line reproduces the view exactly", "[view]") {
   CHECK(again.ao.hbao.directions == s.ao.hbao.directions);
   CHECK(again.ao.hbao.steps == s.ao.hbao.steps);
   if (s.ao.mode == AoMode::kSsao) CHECK(again.ao.ssao.samples == s.ao.ssao.samples);
+  CHECK(again.ao.resolution == s.ao.resolution);
   CHECK(again.blur.mode == s.blur.mode);
   CHECK(again.blur.radius == s.blur.radius);
 }

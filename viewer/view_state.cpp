@@ -298,6 +298,11 @@ std::string render_command_line(const ViewState& state, const std::string& scene
   } else if (ao.mode == AoMode::kRaytrace) {
     flag("--samples", std::to_string(ao.raytrace_samples));
   }
+  const bool screen_space =
+      ao.mode == AoMode::kHbao || ao.mode == AoMode::kSsao || ao.mode == AoMode::kUnsharp;
+  if (screen_space && ao.resolution != AoResolution::kFull) {
+    flag("--ao-resolution", std::string(cli::to_string(ao.resolution)));
+  }
   flag("--blur", std::string(cli::to_string(s.blur.mode)));
   flag("--blur-radius", std::to_string(s.blur.radius));
   if (s.blur.mode == BlurMode::kBilateral) flag("--blur-sharpness", shortest(s.blur.sharpness));
