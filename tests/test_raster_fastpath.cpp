@@ -292,3 +292,93 @@ TEST_CASE("shading is byte-identical for shared and mixed materials and on every
   // Background pixels carry the background colour, lit ones differ from it.
   REQUIRE(reference[3 * 4 * w] != reference[3]);
 }
+
+namespace {
+
+// A triangle given by snapped sub-pixel screen vertices.
+struct SnappedTriangle {
+  std::int64_t x[3], y[3];
+};
+
+// Pixel centres inside one snapped triangle by the top-left rule (y down), counted into `counts`:
+// the exact integer reference for the kernels' block walk, whatever its shortcuts.
+void count_coverage(SnappedTriangle t, int size, std::vector<std::uint16_t>& counts) {
+  const auto area = [&] {
+    return (t.x[1] - t.x[0]) * (t.y[2] - t.y[0]) - (t.x[2] - t.x[0]) * (t.y[1] - t.y[0]);
+  };
+  if (area() == 0) return;
+  if (area() < 0) {
+    std::swap(t.x[1], t.x[2]);
+    std::swap(t.y[1], t.y[2]);
+  }
+  for (int py = 0; py < size; ++py) {
+    for (int px = 0; px < size; ++px) {
+      bool inside = true;
+      for (int e = 0; e < 3 && inside; ++e) {
+        const int f = (e + 1) % 3;
+        const std::int64_t dx = t.x[f] - t.x[e], dy = t.y[f] - t.y[e];
+        const std::int64_t edge = -dy * (px * 256 + 128 - t.x[e]) + dx * (py * 256 + 128 - t.y[e]);
+        const bool top_left = dy < 0 || (dy == 0 && dx > 0);
+        inside = edge + (top_left ? 0 : -1) >= 0;
+      }
+      counts[static_cast<std::size_t>(py) * size + px] += inside;
+    }
+  }
+}
+
+// A random sub-pixel coordinate, sometimes on a pixel centre or a block corner (exact ties).
+std::int64_t random_subpixel(std::mt19937& rng, std::int64_t centre, std::int64_t reach) {
+  std::int64_t v = centre + static_cast<std::int64_t>(rng() % (2 * reach + 1)) - reach;
+  switch (rng() % 4) {
+    case 0:
+      return (v & ~std::int64_t{255}) + 128;  // a pixel centre
+    case 1:
+      return v & ~std::int64_t{8 * 256 - 1};  // a block corner
+    default:
+      return v;
+  }
+}
+
+}  // namespace
+
+TEST_CASE("the block walk covers exactly the pixel centres of the integer edge functions",
+          "[raster][threads]") {
+  // 90° square view of z = -1 at 512×512: world x = (s - 65536) / 65536 lands exactly on
+  // sub-pixel s, so the snapped vertices are known and every pixel centre can be checked exactly.
+  const int size = 512;
+  const double half = 128.0 * size;
+  std::mt19937 rng(11);
+  Soup soup;
+  std::vector<std::uint16_t> expected(static_cast<std::size_t>(size) * size, 0);
+  for (int k = 0; k < 400; ++k) {
+    // Sizes from a pixel to beyond the image; slivers from long vertices next to short ones.
+    const std::int64_t reach = std::int64_t{256} << (rng() % 10);
+    const std::int64_t cx = random_subpixel(rng, static_cast<std::int64_t>(half), 60000);
+    const std::int64_t cy = random_subpixel(rng, static_cast<std::int64_t>(half), 60000);
+    SnappedTriangle t{};
+    for (int v = 0; v < 3; ++v) {
+      const std::int64_t r = v == 2 && k % 5 == 0 ? 64 : reach;
+      t.x[v] = random_subpixel(rng, cx, r);
+      t.y[v] = random_subpixel(rng, cy, r);
+    }
+    // Axis-aligned edges through pixel centres put exact zeros on block rows and columns.
+    if (k % 3 == 0) t.x[1] = t.x[0];
+    if (k % 3 == 1) t.y[2] = t.y[0];
+    auto world = [&](int v) {
+      return glm::vec3(static_cast<float>((static_cast<double>(t.x[v]) - half) / half),
+                       static_cast<float>((half - static_cast<double>(t.y[v])) / half), -1.0f);
+    };
+    soup.add(world(0), world(1), world(2));
+    count_coverage(t, size, expected);
+  }
+  const Camera cam = origin_camera(0.5, 20.0, 90.0);
+  for (SimdRequest simd : test::available_simd()) {
+    for (int threads : {1, 2, 7}) {
+      INFO("simd " << static_cast<int>(simd) << " threads " << threads);
+      const GBuffer g = render(soup.scene, cam, size, size, threads, simd, true);
+      std::size_t mismatches = 0;
+      for (std::size_t i = 0; i < expected.size(); ++i) mismatches += g.fragments[i] != expected[i];
+      REQUIRE(mismatches == 0);
+    }
+  }
+}

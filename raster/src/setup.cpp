@@ -81,7 +81,7 @@ class ChunkBuilder {
         ++chunk_.culled;
         return;
       }
-      if (!emit(s[0], s[1], s[2], i, instance.material)) ++chunk_.culled;
+      if (!emit(s[0], s[1], s[2], area, i, instance.material)) ++chunk_.culled;
       return;
     }
     clipped_triangle(instance, i);
@@ -171,22 +171,23 @@ class ChunkBuilder {
       const std::int64_t area = signed_area(s[0], s[k], s[k + 1]);
       // A piece whose snapped winding disagrees with the triangle's is a snapping sliver.
       if (area == 0 || (area < 0) != seen_ccw) continue;
-      any = emit(s[0], s[k], s[k + 1], i, instance.material) || any;
+      any = emit(s[0], s[k], s[k + 1], area, i, instance.material) || any;
     }
     if (!any) ++chunk_.culled;
   }
 
   // Edge functions, depth plane, bounding box and bins of one piece. Returns false when it covers
   // no pixel centre's bounding box inside the image.
+  // `snapped_area` is the caller's signed_area(v0, v1, v2), passed in rather than recomputed.
   // `vertex` and `material` give the attributes, computed only for pieces that get binned.
-  bool emit(ScreenVertex v0, ScreenVertex v1, ScreenVertex v2, const std::size_t* vertex,
-            std::uint32_t material) {
-    if (signed_area(v0, v1, v2) < 0) std::swap(v1, v2);  // make the inside positive
+  bool emit(ScreenVertex v0, ScreenVertex v1, ScreenVertex v2, std::int64_t snapped_area,
+            const std::size_t* vertex, std::uint32_t material) {
+    if (snapped_area < 0) std::swap(v1, v2);  // make the inside positive
     const ScreenVertex v[3] = {v0, v1, v2};
     const std::int32_t min_x = std::min({v0.x, v1.x, v2.x}), max_x = std::max({v0.x, v1.x, v2.x});
     const std::int32_t min_y = std::min({v0.y, v1.y, v2.y}), max_y = std::max({v0.y, v1.y, v2.y});
     constexpr std::int64_t kHalf = kSubpixel / 2;
-    TriangleSetup t{};
+    TriangleSetup t;  // every field is assigned below
     t.min_x = static_cast<std::int32_t>(
         std::max<std::int64_t>(floor_div_subpixel(min_x - kHalf + kSubpixel - 1), 0));
     t.min_y = static_cast<std::int32_t>(

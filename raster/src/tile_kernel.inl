@@ -70,6 +70,12 @@ inline std::int64_t floor_div_subpixel(std::int64_t value) {
 
 inline constexpr int kBlocksPerSide = kTileSize / kBlockSize;
 
+// Block index along one axis of a tile-local pixel coordinate. Those are never negative, so an
+// unsigned division (a shift) gives the same result as the signed one without its fix-up.
+inline int block_of(int tile_local) {
+  return static_cast<int>(static_cast<unsigned>(tile_local) / kBlockSize);
+}
+
 // Per 8×8 block of the tile being rasterized, a lower bound of its stored 1/w (its farthest
 // depth). Where every depth a triangle computes over a block is at most that bound, the strict
 // `>` test fails on every pixel, so the block is skipped: the buffers stay bit-identical. A block
@@ -91,10 +97,11 @@ inline float hiz_block(TileHiZ& hiz, const RasterTargets& targets, int block) {
   const std::uint64_t bit = std::uint64_t{1} << block;
   if ((hiz.dirty & bit) != 0) {
     const std::size_t stride = targets.stride;
+    const unsigned index = static_cast<unsigned>(block);  // 0..63: unsigned / and % are shifts
     const float* p =
         targets.inv_w.data() +
-        static_cast<std::size_t>(hiz.tile_y0 + (block / kBlocksPerSide) * kBlockSize) * stride +
-        static_cast<std::size_t>(hiz.tile_x0 + (block % kBlocksPerSide) * kBlockSize);
+        static_cast<std::size_t>(hiz.tile_y0 + (index / kBlocksPerSide) * kBlockSize) * stride +
+        static_cast<std::size_t>(hiz.tile_x0 + (index % kBlocksPerSide) * kBlockSize);
     vfloat m = load(p);
     for (int r = 1; r < kBlockSize; ++r) m = min(m, load(p + r * stride));
     hiz.farthest[block] = reduce_min(m);
@@ -105,7 +112,7 @@ inline float hiz_block(TileHiZ& hiz, const RasterTargets& targets, int block) {
 
 // Index of the block holding tile-local pixel (x, y).
 inline int hiz_index(int x, int y) {
-  return (y / kBlockSize) * kBlocksPerSide + x / kBlockSize;
+  return block_of(y) * kBlocksPerSide + block_of(x);
 }
 
 inline double magnitude(double v) {
@@ -130,8 +137,8 @@ inline bool hiz_occluded(TileHiZ& hiz, const RasterTargets& targets, const Trian
                          int y0, int x1, int y1) {
   const double start = t.depth_origin + t.depth_dx * x0 + t.depth_dy * y0;
   const double bound = depth_upper_bound(start, t.depth_dx, t.depth_dy, x1 - x0, y1 - y0);
-  const int bx0 = (x0 - hiz.tile_x0) / kBlockSize, bx1 = (x1 - hiz.tile_x0) / kBlockSize;
-  const int by0 = (y0 - hiz.tile_y0) / kBlockSize, by1 = (y1 - hiz.tile_y0) / kBlockSize;
+  const int bx0 = block_of(x0 - hiz.tile_x0), bx1 = block_of(x1 - hiz.tile_x0);
+  const int by0 = block_of(y0 - hiz.tile_y0), by1 = block_of(y1 - hiz.tile_y0);
   for (int by = by0; by <= by1; ++by) {
     for (int bx = bx0; bx <= bx1; ++bx) {
       if (!(bound <= static_cast<double>(hiz_block(hiz, targets, by * kBlocksPerSide + bx))))
@@ -143,40 +150,66 @@ inline bool hiz_occluded(TileHiZ& hiz, const RasterTargets& targets, const Trian
 
 // ---- tile rasterization ---------------------------------------------------------------------
 
-// One 8×8 block of one triangle. Edges that cover the whole block are skipped per row; the others
-// are evaluated exactly in int32 (see ScreenMapping's guard band for the bounds). Without
-// fragment counting, blocks hidden behind the hierarchical Z are skipped.
-template <bool kCountFragments>
-inline void raster_block(const TriangleSetup& t, int bx, int by, int x0, int x1, int y0, int y1,
-                         std::uint32_t id, RasterTargets& targets, TileHiZ& hiz) {
-  vint edge_row[3];
-  vint edge_dy[3];
-  int crossing = 0;
-  for (int e = 0; e < 3; ++e) {
-    const std::int64_t at_block = t.edge_origin[e] + (static_cast<std::int64_t>(t.step_x[e]) * bx +
-                                                      static_cast<std::int64_t>(t.step_y[e]) * by) *
-                                                         kSubpixel;
-    // inside <=> edge + bias >= 0 <=> floor((edge + bias) / 256) + i*step_x + j*step_y >= 0,
-    // exactly, because the remainder lies in [0, 256).
-    const std::int64_t q = floor_div_subpixel(at_block);
-    const std::int64_t sx7 = static_cast<std::int64_t>(t.step_x[e]) * (kBlockSize - 1);
-    const std::int64_t sy7 = static_cast<std::int64_t>(t.step_y[e]) * (kBlockSize - 1);
-    const std::int64_t lo = q + (sx7 < 0 ? sx7 : 0) + (sy7 < 0 ? sy7 : 0);
-    const std::int64_t hi = q + (sx7 > 0 ? sx7 : 0) + (sy7 > 0 ? sy7 : 0);
-    if (hi < 0) return;     // the whole block is outside this edge
-    if (lo >= 0) continue;  // the whole block is inside this edge
-    edge_row[crossing] = splat_i(static_cast<std::int32_t>(q)) + iota_i() * splat_i(t.step_x[e]);
-    edge_dy[crossing] = splat_i(t.step_y[e]);
-    ++crossing;
-  }
+// The three edges' int64 values at the walked block's origin, stepped by additions from block to
+// block (exact, like recomputing them), plus the per-block offsets to each edge's most-inside and
+// most-outside pixel centre. With q = floor(E / 256) and an integer offset P, q + P < 0 <=>
+// E + 256·P < 0, so the tests below match the per-row int32 values bit for bit.
+struct BlockEdges {
+  std::int64_t at[3];
+  std::int64_t block_dx[3], block_dy[3];  // change per 8-pixel step in x, in y
+  std::int64_t inside_max[3];             // 256 · max over the block's pixels of i·Δx + j·Δy
+  std::int64_t inside_min[3];             // 256 · min over them
+};
 
+inline BlockEdges block_edges_at(const TriangleSetup& t, int bx, int by) {
+  BlockEdges b;
+  for (int e = 0; e < 3; ++e) {
+    const std::int64_t sx = t.step_x[e], sy = t.step_y[e];
+    b.at[e] = t.edge_origin[e] + (sx * bx + sy * by) * kSubpixel;
+    b.block_dx[e] = sx * kBlockSize * kSubpixel;
+    b.block_dy[e] = sy * kBlockSize * kSubpixel;
+    const std::int64_t sx7 = sx * (kBlockSize - 1) * kSubpixel;
+    const std::int64_t sy7 = sy * (kBlockSize - 1) * kSubpixel;
+    b.inside_max[e] = (sx7 > 0 ? sx7 : 0) + (sy7 > 0 ? sy7 : 0);
+    b.inside_min[e] = (sx7 < 0 ? sx7 : 0) + (sy7 < 0 ? sy7 : 0);
+  }
+  return b;
+}
+
+// True when some edge is negative even at the block's most-inside pixel centre.
+inline bool block_rejected(const std::int64_t* at, const BlockEdges& b) {
+  return ((at[0] + b.inside_max[0]) | (at[1] + b.inside_max[1]) | (at[2] + b.inside_max[2])) < 0;
+}
+
+// One 8×8 block of one triangle, whose edge values at the block origin are `at` and which no edge
+// rejects. Edges that cover the whole block are skipped per row; the others are evaluated exactly
+// in int32 (see ScreenMapping's guard band for the bounds). Without fragment counting, blocks
+// hidden behind the hierarchical Z are skipped.
+template <bool kCountFragments>
+inline void raster_block(const TriangleSetup& t, const std::int64_t* at, const BlockEdges& edges,
+                         int bx, int by, int x0, int x1, int y0, int y1, std::uint32_t id,
+                         RasterTargets& targets, TileHiZ& hiz) {
   const double depth_block = t.depth_origin + t.depth_dx * bx + t.depth_dy * by;
   const int block = hiz_index(bx - hiz.tile_x0, by - hiz.tile_y0);
+  // The hierarchical Z first: a hidden block then costs no int32 edge set-up.
   if constexpr (!kCountFragments) {
     const double bound =
         depth_upper_bound(depth_block, t.depth_dx, t.depth_dy, kBlockSize - 1, kBlockSize - 1);
     if (bound <= static_cast<double>(hiz_block(hiz, targets, block))) return;
   }
+  vint edge_row[3];
+  vint edge_dy[3];
+  int crossing = 0;
+  for (int e = 0; e < 3; ++e) {
+    if (at[e] + edges.inside_min[e] >= 0) continue;  // the whole block is inside this edge
+    // inside <=> edge + bias >= 0 <=> floor((edge + bias) / 256) + i*step_x + j*step_y >= 0,
+    // exactly, because the remainder lies in [0, 256).
+    const std::int64_t q = floor_div_subpixel(at[e]);
+    edge_row[crossing] = splat_i(static_cast<std::int32_t>(q)) + iota_i() * splat_i(t.step_x[e]);
+    edge_dy[crossing] = splat_i(t.step_y[e]);
+    ++crossing;
+  }
+
   const vfloat depth_lanes = iota_f() * splat(static_cast<float>(t.depth_dx));
   const float depth_step_y = static_cast<float>(t.depth_dy);
   const float depth_base = static_cast<float>(depth_block);
@@ -261,17 +294,36 @@ inline void raster_span_rows(const TriangleSetup& t, int span_x, int x0, int x1,
       const vmask pass = covered & (depth > stored);
       store(depth_ptr, select(pass, depth, stored));
       store(id_ptr, select(pass, id_lanes, load(id_ptr)));
-      block_rows |= 1u << ((y - hiz.tile_y0) / kBlockSize);
+      block_rows |= 1u << block_of(y - hiz.tile_y0);
     }
     edge[0] = edge[0] + edge_dy[0];
     edge[1] = edge[1] + edge_dy[1];
     edge[2] = edge[2] + edge_dy[2];
   }
   // The written pixels lie in columns [x0, x1]: at most two blocks per block row.
-  const int bx0 = (x0 - hiz.tile_x0) / kBlockSize, bx1 = (x1 - hiz.tile_x0) / kBlockSize;
+  const int bx0 = block_of(x0 - hiz.tile_x0), bx1 = block_of(x1 - hiz.tile_x0);
   for (unsigned r = block_rows; r != 0; r &= r - 1) {
     const int by = __builtin_ctz(r);
     for (int bx = bx0; bx <= bx1; ++bx) hiz.dirty |= std::uint64_t{1} << (by * kBlocksPerSide + bx);
+  }
+}
+
+// The 8×8 blocks of a triangle's tile-clamped box [x0, x1] × [y0, y1]. The edge values step by
+// additions from block to block, and blocks outside an edge are dropped before any int32 or
+// depth set-up.
+template <bool kCountFragments>
+inline void raster_blocks(const TriangleSetup& t, int x0, int x1, int y0, int y1, std::uint32_t id,
+                          RasterTargets& targets, TileHiZ& hiz) {
+  const int bx0 = x0 & ~(kBlockSize - 1), by0 = y0 & ~(kBlockSize - 1);
+  BlockEdges edges = block_edges_at(t, bx0, by0);
+  for (int by = by0; by <= y1; by += kBlockSize) {
+    std::int64_t at[3] = {edges.at[0], edges.at[1], edges.at[2]};
+    for (int bx = bx0; bx <= x1; bx += kBlockSize) {
+      if (!block_rejected(at, edges))
+        raster_block<kCountFragments>(t, at, edges, bx, by, x0, x1, y0, y1, id, targets, hiz);
+      for (int e = 0; e < 3; ++e) at[e] += edges.block_dx[e];
+    }
+    for (int e = 0; e < 3; ++e) edges.at[e] += edges.block_dy[e];
   }
 }
 
@@ -317,11 +369,7 @@ inline void raster_tile(const std::vector<Chunk>& chunks, int tx, int ty, Raster
         raster_span_rows<kCountFragments>(t, span_x, x0, x1, y0, y1, id, targets, hiz);
         continue;
       }
-      for (int by = y0 & ~(kBlockSize - 1); by <= y1; by += kBlockSize) {
-        for (int bx = x0 & ~(kBlockSize - 1); bx <= x1; bx += kBlockSize) {
-          raster_block<kCountFragments>(t, bx, by, x0, x1, y0, y1, id, targets, hiz);
-        }
-      }
+      raster_blocks<kCountFragments>(t, x0, x1, y0, y1, id, targets, hiz);
     }
   }
 }
