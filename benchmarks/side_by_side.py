@@ -3,7 +3,9 @@
 
 The machines are shared and noisy, so every configuration runs once per round, rounds
 alternate, and the table reports the median over rounds of each run's own median frame
-(--repeat). Ratios are llvmpipe's time over softao's, per stage.
+(--repeat). Ratios are llvmpipe's time over softao's, per stage. No shaded image is asked
+for (the peer has no shading pass), so both frames are raster + AO + blur; --shade adds
+`-o` to the softao runs.
 
   benchmarks/side_by_side.py --softao build/release/viewer/softao \
       --peer build-llvmpipe/llvmpipe_hbao --rounds 3 [--config NAME=FLAGS ...]
@@ -32,11 +34,13 @@ SOFTAO_CONFIGS = [
 ]
 
 
-def run(binary, flags, env, workdir):
+def run(binary, flags, env, workdir, shade):
     stats = os.path.join(workdir, "stats.json")
-    image = os.path.join(workdir, "frame.ppm")
-    command = [binary] + (["render"] if "softao" in os.path.basename(binary) else [])
-    command += flags.split() + ["--stats-json", stats, "-o", image]
+    softao = "softao" in os.path.basename(binary)
+    command = [binary] + (["render"] if softao else [])
+    command += flags.split() + ["--stats-json", stats]
+    if shade and softao:
+        command += ["-o", os.path.join(workdir, "frame.ppm")]
     result = subprocess.run(command, env=env, capture_output=True, text=True)
     if result.returncode != 0:
         sys.exit(f"side_by_side: {' '.join(command)} failed: {result.stderr.strip()}")
@@ -52,6 +56,7 @@ def main():
     parser.add_argument("--view", default=SPONZA_VIEW)
     parser.add_argument("--rounds", type=int, default=3)
     parser.add_argument("--repeat", type=int, default=5)
+    parser.add_argument("--shade", action="store_true", help="softao also shades (-o)")
     parser.add_argument("--config", action="append", default=[],
                         help="NAME=FLAGS for softao, replacing the default set")
     args = parser.parse_args()
@@ -69,7 +74,7 @@ def main():
     with tempfile.TemporaryDirectory() as workdir:
         for round_index in range(args.rounds):
             for name, binary, flags in configs:
-                for stage, value in run(binary, flags, env, workdir).items():
+                for stage, value in run(binary, flags, env, workdir, args.shade).items():
                     samples[name][stage].append(value)
             print(f"round {round_index + 1}/{args.rounds} done, load {os.getloadavg()[0]:.2f}",
                   file=sys.stderr)
