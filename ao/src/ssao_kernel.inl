@@ -48,7 +48,7 @@ inline PixelGroup setup_group(const KernelParams& p, int x0, int y, int count, v
   vfloat ny = load_group(p.normal_y + row, x0, count);
   vfloat nz = load_group(p.normal_z + row, x0, count);
   const vfloat n_dot_r = nx * rx + ny * ry - nz;  // eye ray r = (rx, ry, -1)
-  const vmask facing_away = n_dot_r > zero;         // turn the normal towards the eye
+  const vmask facing_away = n_dot_r > zero;       // turn the normal towards the eye
   g.nx = select(facing_away, zero - nx, nx);
   g.ny = select(facing_away, zero - ny, ny);
   g.nz = select(facing_away, zero - nz, nz);
@@ -112,7 +112,7 @@ inline vfloat ssao_group(const KernelParams& p, const PixelGroup& g) {
     const vfloat image_x = (ndc_x + one) * splat(p.half_width);
     const vfloat image_y = (one - ndc_y) * splat(p.half_height);
     const vmask valid = g.active & in_front & (image_x >= zero) & (image_y >= zero) &
-                     (image_x < width) & (image_y < height);
+                        (image_x < width) & (image_y < height);
     if (!any(valid)) continue;
     const vfloat qx = floor(min(max(image_x, zero), max_x));
     const vfloat qy = floor(min(max(image_y, zero), max_y));
