@@ -382,3 +382,72 @@ TEST_CASE("the block walk covers exactly the pixel centres of the integer edge f
     }
   }
 }
+
+TEST_CASE("transform tasks: thousands of small instances around a large mesh all land in place",
+          "[raster][threads]") {
+  // 5000 small quads (20000 vertices: more than one transform batch of small instances, so they
+  // are grouped) with a 16900-vertex grid between instance 2500 and 2501 (a split task), each
+  // with its own material: a missed, doubled or misplaced instance shows a wrong material.
+  constexpr int kSize = 512, kCells = 71, kCell = 7;
+  constexpr double kDepth = 2.0;
+  const double half_extent = kDepth * std::tan(30.0 * 3.14159265358979323846 / 180.0);
+  auto world = [&](double px, double py, double z) {  // image position at view depth z
+    const double s = half_extent * z / kDepth;
+    return glm::vec3(static_cast<float>((px / kSize * 2.0 - 1.0) * s),
+                     static_cast<float>((1.0 - py / kSize * 2.0) * s), static_cast<float>(-z));
+  };
+  Scene scene;
+  auto add_mesh = [&](Mesh mesh) {
+    mesh.material = static_cast<std::uint32_t>(scene.materials.size());
+    scene.materials.push_back(Material{});
+    scene.meshes.push_back(std::move(mesh));
+    scene.instances.push_back(
+        {static_cast<std::uint32_t>(scene.meshes.size() - 1), glm::dmat4(1.0)});
+  };
+  auto add_quad = [&](int cx, int cy) {
+    const double x0 = cx * kCell + 1.0, y0 = cy * kCell + 1.0, x1 = x0 + 5.0, y1 = y0 + 5.0;
+    Mesh quad;
+    quad.positions = {world(x0, y0, kDepth), world(x0, y1, kDepth), world(x1, y1, kDepth),
+                      world(x1, y0, kDepth)};
+    quad.indices = {0, 1, 2, 0, 2, 3};
+    add_mesh(std::move(quad));
+  };
+  constexpr int kQuads = 5000;
+  for (int q = 0; q < kQuads / 2; ++q) add_quad(q % kCells, q / kCells);
+  Mesh grid;  // far behind the quads, filling the whole view
+  constexpr int kGrid = 130;
+  for (int j = 0; j < kGrid; ++j) {
+    for (int i = 0; i < kGrid; ++i) {
+      grid.positions.push_back(world(-8.0 + i * (kSize + 16.0) / (kGrid - 1),
+                                     -8.0 + j * (kSize + 16.0) / (kGrid - 1), 40.0));
+    }
+  }
+  for (std::uint32_t j = 0; j + 1 < kGrid; ++j) {
+    for (std::uint32_t i = 0; i + 1 < kGrid; ++i) {
+      const std::uint32_t a = j * kGrid + i;
+      grid.indices.insert(grid.indices.end(),
+                          {a, a + kGrid, a + kGrid + 1, a, a + kGrid + 1, a + 1});
+    }
+  }
+  const std::uint32_t grid_material = static_cast<std::uint32_t>(scene.materials.size());
+  add_mesh(std::move(grid));
+  for (int q = kQuads / 2; q < kQuads; ++q) add_quad(q % kCells, q / kCells);
+
+  const Camera cam = origin_camera(0.5, 100.0, 60.0);
+  const GBuffer one = render(scene, cam, kSize, kSize, 1, SimdRequest::kScalar, false);
+  int misplaced = 0;
+  for (int q = 0; q < kQuads; ++q) {
+    const int px = (q % kCells) * kCell + 3, py = (q / kCells) * kCell + 3;
+    const std::uint32_t expected = q < kQuads / 2 ? q : q + 1;  // the grid's material sits between
+    misplaced += one.material[static_cast<std::size_t>(py) * kSize + px] != expected;
+  }
+  CHECK(misplaced == 0);
+  // A gap between cells shows the grid behind.
+  CHECK(one.material[static_cast<std::size_t>(3) * kSize + 7 * 5] == grid_material);
+  for (SimdRequest simd : test::available_simd()) {
+    for (int threads : {2, 7}) {
+      INFO("simd " << static_cast<int>(simd) << " threads " << threads);
+      require_identical(render(scene, cam, kSize, kSize, threads, simd, false), one);
+    }
+  }
+}

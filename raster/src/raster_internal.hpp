@@ -77,7 +77,10 @@ struct TriangleAttributes {
 
 // One chunk's setups and its bins: entries [bin_start[t], bin_start[t + 1]) of bin_items are the
 // chunk-local ids binned to tile t, in submission order.
-struct Chunk {
+// Cache-line aligned: neighbouring chunks are set up by different threads at once, and every
+// push_back writes the vector headers and counters held here (false sharing made binning on two
+// threads no faster than on one for scenes of many small instances).
+struct alignas(64) Chunk {
   std::vector<TriangleSetup> setups;
   std::vector<TriangleAttributes> attributes;
   std::vector<std::uint32_t> bin_start;

@@ -35,9 +35,13 @@ double elapsed_ms(std::chrono::steady_clock::time_point since) {
       .count();
 }
 
+// Either a vertex range of one large mesh (whole_instances false), or several consecutive small
+// instances transformed whole: tasks of at least a batch keep the pool's per-task cost and the
+// false sharing at task borders negligible when a scene holds 1e5 instances of a 24-vertex box.
 struct TransformTask {
-  std::size_t instance;
-  std::size_t begin, end;  // mesh-local vertex range
+  std::size_t first_instance = 0, instance_count = 0;
+  bool whole_instances = false;
+  std::size_t begin = 0, end = 0;  // mesh-local vertex range (whole_instances false)
 };
 
 }  // namespace
@@ -79,6 +83,7 @@ void Rasterizer::Impl::prepare_instances(const Scene& scene, const Camera& camer
   instances.resize(n);
   matrices.resize(12 * n);
   transform_tasks.clear();
+  std::size_t group_vertices = kTransformBatch;  // vertices in the open group; none is open
   const glm::dmat4 view = camera.view();
   std::size_t first_vertex = 0, first_triangle = 0;
   for (std::size_t i = 0; i < n; ++i) {
@@ -97,10 +102,29 @@ void Rasterizer::Impl::prepare_instances(const Scene& scene, const Camera& camer
       for (int col = 0; col < 4; ++col)
         matrices[12 * i + 4 * row + col] = static_cast<float>(m[col][row]);
     }
-    for (std::size_t b = 0; b < mesh.positions.size(); b += kTransformBatch) {
-      transform_tasks.push_back({i, b, std::min(b + kTransformBatch, mesh.positions.size())});
+    const std::size_t count = mesh.positions.size();
+    if (count >= kTransformBatch) {
+      for (std::size_t b = 0; b < count; b += kTransformBatch) {
+        TransformTask task;
+        task.first_instance = i;
+        task.instance_count = 1;
+        task.begin = b;
+        task.end = std::min(b + kTransformBatch, count);
+        transform_tasks.push_back(task);
+      }
+      group_vertices = kTransformBatch;  // closes any open group
+    } else {
+      if (group_vertices >= kTransformBatch) {  // open a new group of small instances
+        TransformTask task;
+        task.first_instance = i;
+        task.whole_instances = true;
+        transform_tasks.push_back(task);
+        group_vertices = 0;
+      }
+      ++transform_tasks.back().instance_count;
+      group_vertices += count;
     }
-    first_vertex += mesh.positions.size();
+    first_vertex += count;
     first_triangle += mesh.triangle_count();
   }
   vertices.resize(first_vertex);
@@ -109,10 +133,15 @@ void Rasterizer::Impl::prepare_instances(const Scene& scene, const Camera& camer
 void Rasterizer::Impl::transform(const ScreenMapping& mapping) {
   context.pool().parallel_for(transform_tasks.size(), [&](std::size_t k, int) {
     const TransformTask& task = transform_tasks[k];
-    const InstanceRange& r = instances[task.instance];
-    kernels.transform(&r.mesh->positions[task.begin].x, task.end - task.begin,
-                      &matrices[12 * task.instance], mapping, vertices,
-                      r.first_vertex + task.begin);
+    for (std::size_t n = 0; n < task.instance_count; ++n) {
+      const std::size_t i = task.first_instance + n;
+      const InstanceRange& r = instances[i];
+      const std::size_t begin = task.whole_instances ? 0 : task.begin;
+      const std::size_t end = task.whole_instances ? r.mesh->positions.size() : task.end;
+      if (end == begin) continue;
+      kernels.transform(&r.mesh->positions[begin].x, end - begin, &matrices[12 * i], mapping,
+                        vertices, r.first_vertex + begin);
+    }
   });
 }
 
