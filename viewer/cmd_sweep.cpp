@@ -130,33 +130,18 @@ std::optional<std::string> parse_modes(const std::string& text, std::vector<std:
   return std::nullopt;
 }
 
-const std::pair<AoResolution, const char*> kResolutionNames[] = {
-    {AoResolution::kFull, "full"},
-    {AoResolution::kHalf, "half"},
-    {AoResolution::kQuarter, "quarter"}};
-
 std::optional<std::string> parse_resolutions(const std::string& text,
                                              std::vector<AoResolution>& out) {
   out.clear();
   std::stringstream list(text);
   std::string name;
   while (std::getline(list, name, ',')) {
-    const auto* it = std::find_if(std::begin(kResolutionNames), std::end(kResolutionNames),
-                                  [&](const auto& entry) { return name == entry.second; });
-    if (it == std::end(kResolutionNames)) {
-      return "--resolutions: '" + name + "' is not one of full, half, quarter";
-    }
-    if (std::find(out.begin(), out.end(), it->first) == out.end()) out.push_back(it->first);
+    AoResolution resolution = AoResolution::kFull;
+    if (auto error = parse_ao_resolution("--resolutions", name, resolution)) return error->message;
+    if (std::find(out.begin(), out.end(), resolution) == out.end()) out.push_back(resolution);
   }
   if (out.empty()) return std::string("--resolutions: empty list");
   return std::nullopt;
-}
-
-const char* resolution_name(AoResolution resolution) {
-  for (const auto& [value, name] : kResolutionNames) {
-    if (value == resolution) return name;
-  }
-  return "?";
 }
 
 // Flags the sweep sets itself, or outputs it does not write.
@@ -249,7 +234,7 @@ std::vector<SweepSetting> make_settings(const std::vector<std::string>& modes,
         setting.row.mode = name;
         setting.row.params = params;
         setting.row.blur = blur_name;
-        setting.row.resolution = resolution_name(resolution);
+        setting.row.resolution = std::string(to_string(resolution));
         out.push_back(setting);
       }
     }

@@ -190,6 +190,19 @@ std::optional<ParseError> parse_choice(
   return fail(flag, text, "is not one of " + names);
 }
 
+}  // namespace
+
+std::optional<ParseError> parse_ao_resolution(std::string_view flag, std::string_view text,
+                                              AoResolution& out) {
+  return parse_choice<AoResolution>(flag, text,
+                                    {{"full", AoResolution::kFull},
+                                     {"half", AoResolution::kHalf},
+                                     {"quarter", AoResolution::kQuarter}},
+                                    out);
+}
+
+namespace {
+
 using Handler = std::function<std::optional<ParseError>(std::string_view flag,
                                                         std::string_view value, RenderOptions&)>;
 
@@ -309,13 +322,7 @@ const std::vector<FlagSpec>& flag_table() {
       {"--ao-resolution", "", "RES",
        "full, half, quarter: AO and blur at 1, 1/2 or 1/4 of the size, depth-aware upsample",
        "full",
-       [](auto f, auto v, RenderOptions& o) {
-         return parse_choice<AoResolution>(f, v,
-                                           {{"full", AoResolution::kFull},
-                                            {"half", AoResolution::kHalf},
-                                            {"quarter", AoResolution::kQuarter}},
-                                           o.ao_resolution);
-       }},
+       [](auto f, auto v, RenderOptions& o) { return parse_ao_resolution(f, v, o.ao_resolution); }},
       {"--blur", "", "MODE", "none, gaussian, bilateral", "bilateral (none for raytrace, baked)",
        [](auto f, auto v, RenderOptions& o) {
          BlurMode mode = BlurMode::kBilateral;

@@ -102,6 +102,9 @@ std::string render_flags_help();
 std::string_view to_string(AoMode mode);
 std::string_view to_string(BlurMode mode);
 std::string_view to_string(AoResolution resolution);
+// `full`, `half` or `quarter`; anything else is "FLAG: 'TEXT' is not one of full, half, quarter".
+std::optional<ParseError> parse_ao_resolution(std::string_view flag, std::string_view text,
+                                              AoResolution& out);
 std::string_view to_string(SimdRequest request);
 
 }  // namespace softao::cli
