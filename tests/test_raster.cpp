@@ -12,6 +12,7 @@
 #include "test_util.hpp"
 
 using namespace softao;
+using softao::test::origin_camera;
 
 namespace {
 
@@ -41,19 +42,6 @@ struct Builder {
     return mesh.material;
   }
 };
-
-// Camera at the origin looking down -Z with a 90° vertical field of view: on the plane z = -1 a
-// square image of side S maps pixel centre (px + 0.5) to x = (px + 0.5) * 2 / S - 1 exactly.
-Camera origin_camera(double znear = 0.01, double zfar = 100.0, double fov = 90.0) {
-  Camera c;
-  c.eye = {0, 0, 0};
-  c.target = {0, 0, -1};
-  c.up = {0, 1, 0};
-  c.fov_y_deg = fov;
-  c.znear = znear;
-  c.zfar = zfar;
-  return c;
-}
 
 // World point of image position (sx, sy) (pixels, y down) at depth 1 for origin_camera, S×S.
 glm::vec3 at_pixel(double sx, double sy, int size) {

@@ -14,19 +14,9 @@
 #include "test_util.hpp"
 
 using namespace softao;
+using softao::test::origin_camera;
 
 namespace {
-
-Camera origin_camera(double znear, double zfar, double fov = 60.0) {
-  Camera c;
-  c.eye = {0, 0, 0};
-  c.target = {0, 0, -1};
-  c.up = {0, 1, 0};
-  c.fov_y_deg = fov;
-  c.znear = znear;
-  c.zfar = zfar;
-  return c;
-}
 
 GBuffer render(const Scene& scene, const Camera& camera, int w, int h, int threads,
                SimdRequest simd, bool fragments) {
@@ -124,7 +114,7 @@ glm::vec3 face_normal(const glm::vec3* c) {
 TEST_CASE("hierarchical Z leaves every buffer bit-identical to rasterizing without it",
           "[raster][threads]") {
   const Soup soup = layered_soup(5);
-  const Camera cam = origin_camera(0.5, 20.0);
+  const Camera cam = origin_camera(0.5, 20.0, 60.0);
   // Fragment counting turns the hierarchical Z off (hidden pixels are counted too).
   const GBuffer reference = render(soup.scene, cam, 331, 203, 1, SimdRequest::kScalar, true);
   std::size_t covered = 0;

@@ -6,6 +6,10 @@
 
 #include "softao/context.hpp"
 
+namespace softao {
+struct Camera;  // softao/camera.hpp; not included, so test files keep their own `Scene` types
+}  // namespace softao
+
 namespace softao::test {
 
 // A context with `threads` threads on the requested SIMD path (aborts the test on failure).
@@ -14,6 +18,12 @@ std::unique_ptr<Context> make_context(int threads, SimdRequest simd = SimdReques
 std::vector<SimdRequest> available_simd();
 // The SIMD paths beyond scalar this CPU runs (AVX2, AVX-512), each compared with scalar.
 std::vector<SimdRequest> vector_simd();
+// Camera at the origin looking down -Z with a 90° vertical field of view by default: on the
+// plane z = -1 a square image of side S maps pixel centre (px + 0.5) to x = (px + 0.5) * 2 / S - 1
+// exactly.
+Camera origin_camera(double znear = 0.01, double zfar = 100.0, double fov = 90.0);
+// Standard base64 (with padding), for glTF data URIs written by the tests.
+std::string base64(const std::vector<unsigned char>& bytes);
 // A fresh path under the build tree's test scratch folder.
 std::string temp_path(const std::string& name);
 bool file_exists(const std::string& path);
