@@ -280,7 +280,7 @@ Status Rasterizer::render(const Scene& scene, const Camera& camera, int width, i
   // Gathers index with signed 32-bit lanes.
   if (ids >= 0x7FFFFFFFu)
     return Status::error("scene: more than 2^31 triangle pieces survive clipping");
-  // Attributes become planar and dense, indexed by global id, for the resolve's gathers.
+  // Attributes become one dense record per piece, indexed by global id, for the resolve.
   FlatAttributes& fa = im.attributes;
   fa.records.resize(FlatAttributes::kRecord * ids);
   im.context.pool().parallel_for(chunk_count, [&](std::size_t c, int) {
