@@ -569,6 +569,24 @@ TEST_CASE("external URIs outside the scene folder are refused, inside it they lo
                 "");
 }
 
+TEST_CASE("URIs and names holding control characters give one escaped line", "[hostile]") {
+  // Found by fuzz_gltf: a URI is quoted in the refusal, and JSON lets it hold "\n".
+  const std::string folder = fresh_folder("hostile_control_uri");
+  for (const std::string& uri : {std::string("a\nb.bin"), std::string("x\r\ty\x1b[31m.bin"),
+                                std::string("../\nup.bin")}) {
+    const Bytes bytes = with_buffer_uri(uri);
+    Scene scene;
+    for (const std::string& base : {std::string(), folder}) {
+      const Status status =
+          softao::load_gltf_from_memory(bytes.data(), bytes.size(), base, false, scene);
+      check_refusal(status, scene, "");
+      for (char c : status.message()) CHECK(static_cast<unsigned char>(c) >= 0x20);
+    }
+  }
+  const Status escaped = Status::error("mesh 'a\nb\x01'");
+  CHECK(escaped.message() == "mesh 'a\\nb\\x01'");
+}
+
 TEST_CASE("image bombs are never decoded: huge declared images load instantly", "[hostile]") {
   // A PNG header declaring 65535 x 65535 RGBA (16 GiB decoded) with a truncated body, as a data
   // URI and as an external file (also outside the folder): textures are never decoded nor read.
