@@ -17,6 +17,9 @@ add_library(softao_ao
   src/frame.cpp
   src/metrics.cpp
   src/downsample.cpp
+  src/downsample_scalar.cpp
+  src/downsample_avx2.cpp
+  src/downsample_avx512.cpp
   src/upsample.cpp
   src/upsample_scalar.cpp
   src/upsample_avx2.cpp

@@ -7,6 +7,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstring>
 #include <filesystem>
 #include <limits>
 #include <string>
@@ -249,6 +250,89 @@ TEST_CASE("the representative pixel is the block's nearest; background only when
   // Bad factors are refused with a message.
   CHECK_FALSE(downsample_gbuffer(*context, g, 0, true, r).ok());
   CHECK_FALSE(downsample_gbuffer(*context, g, 9, true, r).ok());
+}
+
+// The block's nearest foreground pixel by brute force: scan order, strictly nearer wins.
+GBuffer brute_force_downsample(const GBuffer& full, int factor) {
+  GBuffer r;
+  r.width = reduced_extent(full.width, factor);
+  r.height = reduced_extent(full.height, factor);
+  const std::size_t n = r.pixel_count();
+  r.depth.assign(n, 0.0f);
+  r.normal_x.assign(n, 0.0f);
+  r.normal_y.assign(n, 0.0f);
+  r.normal_z.assign(n, 0.0f);
+  for (int y = 0; y < r.height; ++y) {
+    for (int x = 0; x < r.width; ++x) {
+      const std::size_t o = static_cast<std::size_t>(y) * r.width + x;
+      float nearest = std::numeric_limits<float>::infinity();
+      for (int fy = reduced_block_begin(y, full.height, r.height);
+           fy < reduced_block_begin(y + 1, full.height, r.height); ++fy) {
+        for (int fx = reduced_block_begin(x, full.width, r.width);
+             fx < reduced_block_begin(x + 1, full.width, r.width); ++fx) {
+          const std::size_t i = static_cast<std::size_t>(fy) * full.width + fx;
+          const float z = full.depth[i];
+          if (std::isfinite(z) && z > 0.0f && z < nearest) {
+            nearest = z;
+            r.depth[o] = z;
+            r.normal_x[o] = full.normal_x[i];
+            r.normal_y[o] = full.normal_y[i];
+            r.normal_z[o] = full.normal_z[i];
+          }
+        }
+      }
+    }
+  }
+  return r;
+}
+
+// Bit patterns, so NaN normals compare equal to themselves.
+bool same_bits(const std::vector<float>& a, const std::vector<float>& b) {
+  return a.size() == b.size() &&
+         (a.empty() || std::memcmp(a.data(), b.data(), a.size() * sizeof(float)) == 0);
+}
+
+TEST_CASE("the downsample kernel: every SIMD path and thread count picks the brute-force pixel",
+          "[ao][resolution]") {
+  // Aligned widths run whole vector groups (with a partial tail at 8 and 16 lanes); the others
+  // go pixel by pixel. Depths are quantized so blocks hold ties, and broken values are mixed in.
+  const std::pair<int, int> sizes[] = {{64, 8},  {96, 12}, {200, 9}, {256, 7}, {203, 61},
+                                       {130, 5}, {4, 4},   {2, 2},   {1, 1},   {7, 3}};
+  const float nan = std::numeric_limits<float>::quiet_NaN();
+  const float inf = std::numeric_limits<float>::infinity();
+  const float specials[] = {nan, inf, -inf, -1.0f, 0.0f};
+  for (const auto& [w, h] : sizes) {
+    GBuffer g = broken_gbuffer(w, h);
+    std::uint32_t state = 12345u + static_cast<std::uint32_t>(w * 31 + h);
+    for (std::size_t i = 0; i < g.pixel_count(); ++i) {
+      state = state * 1664525u + 1013904223u;
+      const std::uint32_t r = state >> 8;
+      g.depth[i] = (r % 9 == 0) ? specials[r % 5] : 1.0f + static_cast<float>(r % 4);
+      g.normal_x[i] = static_cast<float>(i % 97) / 97.0f;
+      g.normal_y[i] = static_cast<float>(i % 89) / 89.0f;
+    }
+    for (int factor : {2, 4, 3}) {
+      INFO("size " << w << "x" << h << " factor " << factor);
+      const GBuffer expected = brute_force_downsample(g, factor);
+      for (SimdRequest simd : test::available_simd()) {
+        for (int threads : {1, 3}) {
+          auto context = test::make_context(threads, simd);
+          GBuffer r;
+          REQUIRE(downsample_gbuffer(*context, g, factor, true, r).ok());
+          REQUIRE(r.width == expected.width);
+          REQUIRE(r.height == expected.height);
+          CHECK(same_bits(r.depth, expected.depth));
+          CHECK(same_bits(r.normal_x, expected.normal_x));
+          CHECK(same_bits(r.normal_y, expected.normal_y));
+          CHECK(same_bits(r.normal_z, expected.normal_z));
+          GBuffer depth_only;
+          REQUIRE(downsample_gbuffer(*context, g, factor, false, depth_only).ok());
+          CHECK(same_bits(depth_only.depth, expected.depth));
+          CHECK(depth_only.normal_x.empty());
+        }
+      }
+    }
+  }
 }
 
 TEST_CASE("the upsample tolerance follows the pixel footprint and is capped", "[ao][resolution]") {

@@ -572,8 +572,8 @@ TEST_CASE("external URIs outside the scene folder are refused, inside it they lo
 TEST_CASE("URIs and names holding control characters give one escaped line", "[hostile]") {
   // Found by fuzz_gltf: a URI is quoted in the refusal, and JSON lets it hold "\n".
   const std::string folder = fresh_folder("hostile_control_uri");
-  for (const std::string& uri : {std::string("a\nb.bin"), std::string("x\r\ty\x1b[31m.bin"),
-                                std::string("../\nup.bin")}) {
+  for (const std::string& uri :
+       {std::string("a\nb.bin"), std::string("x\r\ty\x1b[31m.bin"), std::string("../\nup.bin")}) {
     const Bytes bytes = with_buffer_uri(uri);
     Scene scene;
     for (const std::string& base : {std::string(), folder}) {

@@ -1,6 +1,6 @@
 // softao — the reduced G-buffer for half- and quarter-resolution AO: one representative
-// full-resolution pixel per block (see softao/resample.hpp). Plain scalar code: it reads each
-// full-resolution depth once, a few percent of the cost of the AO pass it feeds.
+// full-resolution pixel per block (see softao/resample.hpp). Checks, block tables and dispatch;
+// the per-row kernel is downsample_kernel.inl.
 #include <algorithm>
 #include <cmath>
 #include <cstdint>
@@ -8,6 +8,7 @@
 #include <string>
 
 #include "ao_common_internal.hpp"
+#include "downsample_internal.hpp"
 #include "softao/resample.hpp"
 
 namespace softao {
@@ -65,40 +66,36 @@ Status downsample_gbuffer(Context& context, const GBuffer& full, int factor, boo
   if (count == 0) return Status();
 
   std::vector<int> columns(static_cast<std::size_t>(width) + 1);
-  for (int x = 0; x <= width; ++x) columns[x] = reduced_block_begin(x, full.width, width);
-  const auto full_width = static_cast<std::size_t>(full.width);
-  const auto out_width = static_cast<std::size_t>(width);
+  bool aligned = true;
+  for (int x = 0; x <= width; ++x) {
+    columns[x] = reduced_block_begin(x, full.width, width);
+    aligned = aligned && columns[x] == factor * x;
+  }
+  downsample_detail::KernelParams params;
+  params.depth = full.depth.data();
+  params.out_depth = reduced.depth.data();
+  if (with_normals) {
+    params.normal[0] = full.normal_x.data();
+    params.normal[1] = full.normal_y.data();
+    params.normal[2] = full.normal_z.data();
+    params.out_normal[0] = reduced.normal_x.data();
+    params.out_normal[1] = reduced.normal_y.data();
+    params.out_normal[2] = reduced.normal_z.data();
+  }
+  params.full_width = full.width;
+  params.width = width;
+  params.factor = factor;
+  params.columns = columns.data();
+  params.aligned_columns = aligned;
+  const auto kernel =
+      ao_detail::pick_kernel(context.simd(), &downsample_scalar::downsample_row,
+                             &downsample_avx2::downsample_row, &downsample_avx512::downsample_row);
   // One index per reduced row: the split never depends on the thread count.
-  context.pool().parallel_for(
-      static_cast<std::size_t>(height), [&](std::size_t out_row, int /*worker*/) {
-        const int y = static_cast<int>(out_row);
-        const int y_begin = reduced_block_begin(y, full.height, height);
-        const int y_end = reduced_block_begin(y + 1, full.height, height);
-        for (int x = 0; x < width; ++x) {
-          // The nearest foreground pixel; strict < keeps the first in scan order on ties.
-          float nearest = std::numeric_limits<float>::infinity();
-          std::size_t chosen = 0;
-          bool found = false;
-          for (int fy = y_begin; fy < y_end; ++fy) {
-            const std::size_t row = static_cast<std::size_t>(fy) * full_width;
-            for (int fx = columns[x]; fx < columns[x + 1]; ++fx) {
-              const float z = full.depth[row + static_cast<std::size_t>(fx)];
-              if (ao_detail::is_foreground_depth(z) && z < nearest) {
-                nearest = z;
-                chosen = row + static_cast<std::size_t>(fx);
-                found = true;
-              }
-            }
-          }
-          const std::size_t o = out_row * out_width + static_cast<std::size_t>(x);
-          reduced.depth[o] = found ? nearest : 0.0f;
-          if (with_normals) {
-            reduced.normal_x[o] = found ? full.normal_x[chosen] : 0.0f;
-            reduced.normal_y[o] = found ? full.normal_y[chosen] : 0.0f;
-            reduced.normal_z[o] = found ? full.normal_z[chosen] : 0.0f;
-          }
-        }
-      });
+  context.pool().parallel_for(static_cast<std::size_t>(height), [&](std::size_t row, int) {
+    const int y = static_cast<int>(row);
+    kernel(params, y, reduced_block_begin(y, full.height, height),
+           reduced_block_begin(y + 1, full.height, height));
+  });
   return Status();
 }
 

@@ -198,6 +198,14 @@ inline vint bitcast_i(vfloat a) {
   return {_mm256_castps_si256(a.v)};
 }
 
+// Lanes [a, b] split by parity: even = a0 a2 ... b6, odd = a1 a3 ... b7. The in-lane shuffle
+// leaves the 64-bit halves as a0a2 b0b2 a4a6 b4b6; the cross-lane permute puts them in order.
+inline void deinterleave(vfloat a, vfloat b, vfloat& even, vfloat& odd) {
+  const __m256 e = _mm256_shuffle_ps(a.v, b.v, _MM_SHUFFLE(2, 0, 2, 0));
+  const __m256 o = _mm256_shuffle_ps(a.v, b.v, _MM_SHUFFLE(3, 1, 3, 1));
+  even.v = _mm256_castpd_ps(_mm256_permute4x64_pd(_mm256_castps_pd(e), _MM_SHUFFLE(3, 1, 2, 0)));
+  odd.v = _mm256_castpd_ps(_mm256_permute4x64_pd(_mm256_castps_pd(o), _MM_SHUFFLE(3, 1, 2, 0)));
+}
 inline vfloat gather(const float* base, vint idx, vmask active) {
   return {_mm256_mask_i32gather_ps(_mm256_setzero_ps(), base, idx.v, active.v, 4)};
 }

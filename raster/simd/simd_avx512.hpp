@@ -206,6 +206,14 @@ inline vint bitcast_i(vfloat a) {
 }
 
 // base[idx] for active lanes, 0 for inactive ones (inactive indices are never read).
+// Lanes [a, b] split by parity: even = a0 a2 ... b14, odd = a1 a3 ... b15.
+inline void deinterleave(vfloat a, vfloat b, vfloat& even, vfloat& odd) {
+  const __m512i even_index =
+      _mm512_setr_epi32(0, 2, 4, 6, 8, 10, 12, 14, 16, 18, 20, 22, 24, 26, 28, 30);
+  const __m512i odd_index = _mm512_add_epi32(even_index, _mm512_set1_epi32(1));
+  even.v = _mm512_permutex2var_ps(a.v, even_index, b.v);
+  odd.v = _mm512_permutex2var_ps(a.v, odd_index, b.v);
+}
 inline vfloat gather(const float* base, vint idx, vmask active) {
   return {_mm512_mask_i32gather_ps(_mm512_setzero_ps(), active.v, idx.v, base, 4)};
 }

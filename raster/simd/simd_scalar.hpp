@@ -283,6 +283,15 @@ inline vint bitcast_i(vfloat a) {
 }
 
 // base[idx] for active lanes, 0 for inactive ones (inactive indices are never read).
+// Lanes [a, b] split by parity: even = a0 a2 ... b(n-2), odd = a1 a3 ... b(n-1).
+inline void deinterleave(vfloat a, vfloat b, vfloat& even, vfloat& odd) {
+  for (int i = 0; i < kLanes / 2; ++i) {
+    even.v[i] = a.v[2 * i];
+    odd.v[i] = a.v[2 * i + 1];
+    even.v[kLanes / 2 + i] = b.v[2 * i];
+    odd.v[kLanes / 2 + i] = b.v[2 * i + 1];
+  }
+}
 inline vfloat gather(const float* base, vint idx, vmask active) {
   vfloat r;
   SOFTAO_LANES r.v[i] = active.v[i] ? base[idx.v[i]] : 0.0f;

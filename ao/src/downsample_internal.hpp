@@ -1,0 +1,34 @@
+// softao — downsample kernel interface shared by downsample.cpp and the kernel translation units.
+#pragma once
+#include <cstddef>
+
+namespace softao::downsample_detail {
+
+struct KernelParams {
+  const float* depth = nullptr;                          // full resolution
+  const float* normal[3] = {nullptr, nullptr, nullptr};  // full resolution, or all null
+  float* out_depth = nullptr;                            // reduced, width floats per row
+  float* out_normal[3] = {nullptr, nullptr, nullptr};    // reduced, when normal[0] is set
+  int full_width = 0;
+  int width = 0;  // reduced
+  int factor = 1;
+  const int* columns = nullptr;  // width + 1 block begins (reduced_block_begin)
+  // columns[x] == factor * x for every x (the full width is a multiple of the factor): whole
+  // groups of lanes then read contiguous full-resolution pixels.
+  bool aligned_columns = false;
+};
+
+}  // namespace softao::downsample_detail
+
+// Writes reduced row y, whose blocks span full rows [y_begin, y_end).
+namespace softao::downsample_scalar {
+void downsample_row(const downsample_detail::KernelParams& params, int y, int y_begin, int y_end);
+}  // namespace softao::downsample_scalar
+
+namespace softao::downsample_avx2 {
+void downsample_row(const downsample_detail::KernelParams& params, int y, int y_begin, int y_end);
+}  // namespace softao::downsample_avx2
+
+namespace softao::downsample_avx512 {
+void downsample_row(const downsample_detail::KernelParams& params, int y, int y_begin, int y_end);
+}  // namespace softao::downsample_avx512
