@@ -16,6 +16,7 @@ add_library(softao_raster
   src/gltf_loader.cpp
   src/builtin_scenes.cpp
   src/camera.cpp
+  src/gbuffer.cpp
   src/image_io.cpp
   src/rasterizer.cpp
   src/setup.cpp

@@ -18,6 +18,7 @@
 #include "softao/ao.hpp"
 #include "softao/blur.hpp"
 #include "softao/frame.hpp"
+#include "softao/rasterizer.hpp"
 #include "softao/resample.hpp"
 #include "test_util.hpp"
 
@@ -330,6 +331,51 @@ TEST_CASE("the downsample kernel: every SIMD path and thread count picks the bru
           CHECK(same_bits(depth_only.depth, expected.depth));
           CHECK(depth_only.normal_x.empty());
         }
+      }
+    }
+  }
+}
+
+TEST_CASE("the rasterizer's reduced resolve equals downsampling its full G-buffer",
+          "[ao][resolution][raster]") {
+  // Rasterizer::resolve_reduced reads the visibility buffer directly; the frame uses it so that
+  // full-resolution normals need not be resolved. It must match downsample_gbuffer bit for bit,
+  // with empty tiles (sky), aligned and unaligned sizes, every factor, path and thread count.
+  const std::pair<std::string, std::pair<int, int>> cases[] = {
+      {"cornell", {256, 128}}, {"cornell", {203, 61}}, {"spheres", {320, 180}},
+      {"spheres", {1, 1}},     {"city:6", {130, 70}},  {"default", {96, 200}}};
+  for (const auto& [name, size] : cases) {
+    const auto [w, h] = size;
+    const Scene scene = builtin(name);
+    const Camera camera = resolved_camera(scene, CameraRequest{}, w, h);
+    for (SimdRequest simd : test::available_simd()) {
+      for (int threads : {1, 3}) {
+        auto context = test::make_context(threads, simd);
+        Rasterizer rasterizer(*context);
+        GBuffer reduced;
+        CHECK_FALSE(rasterizer.resolve_reduced(2, true, reduced).ok());  // nothing rendered yet
+        GBufferChannels channels;
+        channels.normals = true;
+        GBuffer full;
+        RasterStats stats;
+        REQUIRE(rasterizer.render(scene, camera, w, h, channels, full, stats).ok());
+        for (int factor = 1; factor <= 8; ++factor) {
+          INFO(name << " " << w << "x" << h << " factor " << factor << " threads " << threads);
+          GBuffer expected;
+          REQUIRE(downsample_gbuffer(*context, full, factor, true, expected).ok());
+          REQUIRE(rasterizer.resolve_reduced(factor, true, reduced).ok());
+          REQUIRE(reduced.width == expected.width);
+          REQUIRE(reduced.height == expected.height);
+          CHECK(same_bits(reduced.depth, expected.depth));
+          CHECK(same_bits(reduced.normal_x, expected.normal_x));
+          CHECK(same_bits(reduced.normal_y, expected.normal_y));
+          CHECK(same_bits(reduced.normal_z, expected.normal_z));
+          REQUIRE(rasterizer.resolve_reduced(factor, false, reduced).ok());
+          CHECK(same_bits(reduced.depth, expected.depth));
+          CHECK(reduced.normal_x.empty());
+        }
+        CHECK_FALSE(rasterizer.resolve_reduced(0, true, reduced).ok());
+        CHECK_FALSE(rasterizer.resolve_reduced(9, true, reduced).ok());
       }
     }
   }

@@ -106,9 +106,12 @@ Status Renderer::render(const Scene& scene, const FrameSettings& settings, Frame
   timings = FrameTimings{};
   const auto frame_start = std::chrono::steady_clock::now();
 
-  // Only the channels some consumer reads.
+  // Only the channels some consumer reads. A reduced-resolution pass takes its normals from the
+  // reduced G-buffer, which the rasterizer resolves from its visibility buffer directly.
+  const int factor = reduces_resolution(mode) ? ao_resolution_factor(settings.ao.resolution) : 1;
   GBufferChannels channels;
-  channels.normals = needs_normals(mode) || settings.outputs.shaded || settings.outputs.normals;
+  channels.normals =
+      (needs_normals(mode) && factor == 1) || settings.outputs.shaded || settings.outputs.normals;
   channels.materials = settings.outputs.shaded;
   auto start = std::chrono::steady_clock::now();
   if (Status s = rasterizer_.render(scene, settings.camera, settings.width, settings.height,
@@ -122,14 +125,12 @@ Status Renderer::render(const Scene& scene, const FrameSettings& settings, Frame
   // AO runs for every mode but kNone (benchmarks time it without writing it); kNone costs nothing
   // unless the caller asked to see the all-ones term.
   bool have_ao = false;
-  const int factor = reduces_resolution(mode) ? ao_resolution_factor(settings.ao.resolution) : 1;
   if (factor > 1) {
-    // The pass and the blur see only the reduced G-buffer; its depth and normals come from the
-    // full one alone, so the result does not depend on the other requested outputs.
+    // The pass and the blur see only the reduced G-buffer. It is what downsample_gbuffer would
+    // make of the full one (whichever channels that holds), so the result does not depend on the
+    // other requested outputs.
     start = std::chrono::steady_clock::now();
-    if (Status s = downsample_gbuffer(context_, result.gbuffer, factor, needs_normals(mode),
-                                      reduced_gbuffer_);
-        !s) {
+    if (Status s = rasterizer_.resolve_reduced(factor, needs_normals(mode), reduced_gbuffer_); !s) {
       return s;
     }
     timings.ao_downsample_ms = elapsed_ms(start);

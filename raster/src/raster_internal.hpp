@@ -119,6 +119,19 @@ struct ResolveOutputs {
   std::uint16_t* material = nullptr;
 };
 
+// The reduced resolve's destination (Rasterizer::resolve_reduced): per reduced pixel the
+// nearest foreground pixel of its block. Rows are tight (stride = width).
+struct ReducedOutputs {
+  int factor = 1;
+  int width = 0;                 // reduced
+  const int* columns = nullptr;  // width + 1 block begins (reduced_block_begin)
+  bool aligned_columns = false;  // columns[x] == factor * x for every x
+  float* depth = nullptr;
+  float* normal_x = nullptr;  // null: depth only
+  float* normal_y = nullptr;
+  float* normal_z = nullptr;
+};
+
 // Kernel entry points, one set per instruction set (tile_kernel_scalar.cpp / _avx2.cpp).
 struct Kernels {
   // Transforms positions [begin, end) (AoS float3, mesh space) by the 3×4 row-major view×world
@@ -134,6 +147,9 @@ struct Kernels {
   // material ids.
   void (*resolve_tile)(const RasterTargets& targets, const FlatAttributes& attributes, int tx,
                        int ty, const ResolveOutputs& out);
+  // Resolves reduced row y, whose blocks span full rows [y_begin, y_end).
+  void (*resolve_reduced_row)(const RasterTargets& targets, const FlatAttributes& attributes,
+                              const ReducedOutputs& out, int y, int y_begin, int y_end);
 };
 
 const Kernels& scalar_kernels();

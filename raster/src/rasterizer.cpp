@@ -200,6 +200,61 @@ void Rasterizer::Impl::resolve_fragments(int tx, int ty, std::uint16_t* fragment
   }
 }
 
+Status Rasterizer::resolve_reduced(int factor, bool with_normals, GBuffer& reduced) {
+  constexpr int kMaxFactor = 8;
+  if (factor < 1 || factor > kMaxFactor) {
+    return Status::error("resolve_reduced: factor " + std::to_string(factor) + " is outside [1, " +
+                         std::to_string(kMaxFactor) + "]");
+  }
+  Impl& im = *impl_;
+  const RasterTargets& t = im.targets;
+  if (t.width < 1 || t.height < 1) {
+    return Status::error("resolve_reduced: no frame has been rendered");
+  }
+  const int width = reduced_extent(t.width, factor);
+  const int height = reduced_extent(t.height, factor);
+  reduced.width = width;
+  reduced.height = height;
+  const std::size_t n = reduced.pixel_count();
+  reduced.depth.resize(n);
+  if (with_normals) {
+    reduced.normal_x.resize(n);
+    reduced.normal_y.resize(n);
+    reduced.normal_z.resize(n);
+  } else {
+    reduced.normal_x.clear();
+    reduced.normal_y.clear();
+    reduced.normal_z.clear();
+  }
+  reduced.material.clear();
+  reduced.fragments.clear();
+
+  std::vector<int> columns(static_cast<std::size_t>(width) + 1);
+  ReducedOutputs out;
+  out.factor = factor;
+  out.width = width;
+  out.aligned_columns = true;
+  for (int x = 0; x <= width; ++x) {
+    columns[x] = reduced_block_begin(x, t.width, width);
+    out.aligned_columns = out.aligned_columns && columns[x] == factor * x;
+  }
+  out.columns = columns.data();
+  out.depth = reduced.depth.data();
+  if (with_normals) {
+    out.normal_x = reduced.normal_x.data();
+    out.normal_y = reduced.normal_y.data();
+    out.normal_z = reduced.normal_z.data();
+  }
+  // One index per reduced row: the split never depends on the thread count.
+  im.context.pool().parallel_for(static_cast<std::size_t>(height), [&](std::size_t row, int) {
+    const int y = static_cast<int>(row);
+    im.kernels.resolve_reduced_row(t, im.attributes, out, y,
+                                   reduced_block_begin(y, t.height, height),
+                                   reduced_block_begin(y + 1, t.height, height));
+  });
+  return {};
+}
+
 Rasterizer::Rasterizer(Context& context) : impl_(std::make_unique<Impl>(context)) {}
 Rasterizer::~Rasterizer() = default;
 

@@ -434,3 +434,117 @@ inline void resolve_tile(const RasterTargets& targets, const FlatAttributes& att
     }
   }
 }
+
+// ---- reduced resolve ----------------------------------------------------------------------
+
+// Linear depth of one visibility-buffer pixel exactly as resolve_tile computes it (0 for
+// background, including every pixel of a tile nothing was drawn into).
+inline float visible_depth(const RasterTargets& targets, int x, int y, std::uint32_t& id) {
+  const std::size_t tile = static_cast<std::size_t>(y / kTileSize) * targets.tiles_x +
+                           static_cast<std::size_t>(x / kTileSize);
+  id = kBackgroundId;
+  if (targets.tile_written[tile] == 0) return 0.0f;
+  const std::size_t i = static_cast<std::size_t>(y) * targets.stride + static_cast<std::size_t>(x);
+  id = targets.ids[i];
+  return id == kBackgroundId ? 0.0f : 1.0f / targets.inv_w[i];
+}
+
+// One reduced pixel, any block shape: the first nearest foreground pixel in scan order.
+inline void reduced_pixel(const RasterTargets& targets, const FlatAttributes& attributes,
+                          const ReducedOutputs& out, int x, int y_begin, int y_end, std::size_t o) {
+  float nearest = __builtin_inff();
+  std::uint32_t chosen = kBackgroundId;
+  for (int fy = y_begin; fy < y_end; ++fy) {
+    for (int fx = out.columns[x]; fx < out.columns[x + 1]; ++fx) {
+      std::uint32_t id;
+      const float z = visible_depth(targets, fx, fy, id);
+      if (z > 0.0f && z < nearest) {
+        nearest = z;
+        chosen = id;
+      }
+    }
+  }
+  const bool found = nearest < __builtin_inff();
+  out.depth[o] = found ? nearest : 0.0f;
+  if (out.normal_x != nullptr) {
+    const float* record = found ? attributes.records.data() +
+                                      FlatAttributes::kRecord * static_cast<std::size_t>(chosen)
+                                : nullptr;
+    out.normal_x[o] = found ? record[0] : 0.0f;
+    out.normal_y[o] = found ? record[1] : 0.0f;
+    out.normal_z[o] = found ? record[2] : 0.0f;
+  }
+}
+
+// kLanes reduced pixels from x0 of an aligned row. kFactor · kLanes divides the tile size, so
+// the group's pixels of one full row lie in one tile.
+template <int kFactor>
+inline void reduced_group(const RasterTargets& targets, const FlatAttributes& attributes,
+                          const ReducedOutputs& out, int x0, int y_begin, int y_end,
+                          std::size_t o) {
+  static_assert(kFactor == 2 || kFactor == 4);
+  static_assert(kTileSize % (kFactor * kLanes) == 0);
+  const int fx0 = kFactor * x0;
+  const vfloat infinity = splat(__builtin_inff()), zero = splat(0.0f), one = splat(1.0f);
+  const vint background = splat_i(static_cast<std::int32_t>(kBackgroundId));
+  vfloat nearest = infinity;
+  vint chosen = background;
+  for (int fy = y_begin; fy < y_end; ++fy) {
+    const std::size_t tile = static_cast<std::size_t>(fy / kTileSize) * targets.tiles_x +
+                             static_cast<std::size_t>(fx0 / kTileSize);
+    if (targets.tile_written[tile] == 0) continue;  // all background: nothing to take
+    const std::size_t first = static_cast<std::size_t>(fy) * targets.stride + fx0;
+    vfloat depth[kFactor], id[kFactor];  // in memory order, then by position in the block
+    for (int v = 0; v < kFactor; ++v) {
+      const std::size_t at = first + static_cast<std::size_t>(v * kLanes);
+      const vint ids = load_i(reinterpret_cast<const std::int32_t*>(targets.ids.data() + at));
+      const vmask drawn = !(ids == background);
+      depth[v] = select(drawn, one / load(targets.inv_w.data() + at), zero);
+      id[v] = bitcast_f(ids);
+    }
+    vfloat pixel[kFactor], pixel_id[kFactor];  // [k]: the block's k-th pixel in this row
+    if constexpr (kFactor == 2) {
+      deinterleave(depth[0], depth[1], pixel[0], pixel[1]);
+      deinterleave(id[0], id[1], pixel_id[0], pixel_id[1]);
+    } else {
+      vfloat e0, o0, e1, o1;
+      deinterleave(depth[0], depth[1], e0, o0);
+      deinterleave(depth[2], depth[3], e1, o1);
+      deinterleave(e0, e1, pixel[0], pixel[2]);
+      deinterleave(o0, o1, pixel[1], pixel[3]);
+      deinterleave(id[0], id[1], e0, o0);
+      deinterleave(id[2], id[3], e1, o1);
+      deinterleave(e0, e1, pixel_id[0], pixel_id[2]);
+      deinterleave(o0, o1, pixel_id[1], pixel_id[3]);
+    }
+    for (int k = 0; k < kFactor; ++k) {
+      const vmask take = (pixel[k] > zero) & (pixel[k] < nearest);
+      nearest = select(take, pixel[k], nearest);
+      chosen = select(take, bitcast_i(pixel_id[k]), chosen);
+    }
+  }
+  const vmask found = nearest < infinity;
+  store(out.depth + o, select(found, nearest, zero));
+  if (out.normal_x != nullptr) {
+    vfloat a[4];
+    gather_records4(attributes.records.data(), chosen, found, a);
+    store(out.normal_x + o, a[0]);
+    store(out.normal_y + o, a[1]);
+    store(out.normal_z + o, a[2]);
+  }
+}
+
+inline void resolve_reduced_row(const RasterTargets& targets, const FlatAttributes& attributes,
+                                const ReducedOutputs& out, int y, int y_begin, int y_end) {
+  const std::size_t row = static_cast<std::size_t>(y) * static_cast<std::size_t>(out.width);
+  int x = 0;
+  if (out.aligned_columns && out.factor == 2) {
+    for (; x + kLanes <= out.width; x += kLanes)
+      reduced_group<2>(targets, attributes, out, x, y_begin, y_end, row + x);
+  } else if (out.aligned_columns && out.factor == 4) {
+    for (; x + kLanes <= out.width; x += kLanes)
+      reduced_group<4>(targets, attributes, out, x, y_begin, y_end, row + x);
+  }
+  for (; x < out.width; ++x)
+    reduced_pixel(targets, attributes, out, x, y_begin, y_end, row + static_cast<std::size_t>(x));
+}

@@ -1,13 +1,9 @@
 // softao — reduced-resolution AO: shrink the G-buffer, run a pass on it, and upsample the AO
 // term back with a depth-aware (joint bilateral) filter. Renderer::render runs these for
-// AoSettings::resolution != kFull; they are public for tests and embedders with their own
-// G-buffers.
-//
-// Geometry of the reduction by a factor f: the reduced image is ceil(W/f) x ceil(H/f) and covers
-// exactly the full image's frustum (same tan_half_fov_x/y), so reduced pixel X spans the
-// full-resolution interval [X*W/w, (X+1)*W/w) in continuous pixel coordinates (y likewise).
-// When f divides W that is the block [f*X, f*X + f); otherwise the blocks are a little narrower
-// than f (never empty, at most f pixels) and still tile the image.
+// AoSettings::resolution != kFull (taking the reduced G-buffer straight from the rasterizer's
+// visibility buffer, Rasterizer::resolve_reduced); they are public for tests and embedders with
+// their own G-buffers. The reduction's geometry (reduced_extent, reduced_block_begin) is in
+// softao/gbuffer.hpp.
 #pragma once
 #include <vector>
 
@@ -15,13 +11,6 @@
 #include "softao/gbuffer.hpp"
 
 namespace softao {
-
-// ceil(extent / factor), at least 1 for a non-empty extent.
-int reduced_extent(int extent, int factor);
-
-// First full-resolution column (or row) whose pixel centre lies in reduced pixel `index`:
-// the block of `index` is [reduced_block_begin(index), reduced_block_begin(index + 1)).
-int reduced_block_begin(int index, int full_extent, int reduced_extent);
 
 // The projection of the reduced image: the same frustum at the reduced size.
 Projection reduced_projection(const Projection& full, int reduced_width, int reduced_height);

@@ -51,4 +51,21 @@ struct Projection {
   float zfar = 100.0f;
 };
 
+// Reduced G-buffers (half- and quarter-resolution passes). Geometry of the reduction by a factor
+// f: the reduced image is ceil(W/f) x ceil(H/f) and covers exactly the full image's frustum, so
+// reduced pixel X spans the full-resolution interval [X*W/w, (X+1)*W/w) in continuous pixel
+// coordinates (y likewise). When f divides W that is the block [f*X, f*X + f); otherwise the
+// blocks are a little narrower than f (never empty, at most f pixels) and still tile the image.
+// A reduced G-buffer keeps one representative pixel per block: the nearest foreground one
+// (smallest depth; ties go to the first in scan order), so a thin occluder anywhere in the block
+// survives and depth and normal always come from the same real pixel; background only when the
+// whole block is background.
+
+// ceil(extent / factor), at least 1 for a non-empty extent; 0 for a bad argument.
+int reduced_extent(int extent, int factor);
+
+// First full-resolution column (or row) whose pixel centre lies in reduced pixel `index`:
+// the block of `index` is [reduced_block_begin(index), reduced_block_begin(index + 1)).
+int reduced_block_begin(int index, int full_extent, int reduced_extent);
+
 }  // namespace softao

@@ -8,7 +8,8 @@
 //   3. raster     — per tile: each chunk's bin in submission order, 8×8 blocks with trivial
 //                   accept/reject, 8-pixel rows with exact integer edge functions (top-left
 //                   rule) and an early reverse depth test on 1/w
-//   4. resolve    — linear depth, and only the requested channels (normals, materials)
+//   4. resolve    — linear depth, and only the requested channels (normals, materials); on
+//                   request also a reduced G-buffer for half/quarter-resolution passes
 // Results are bit-identical for any thread count and for the scalar and AVX2 paths.
 #pragma once
 #include <cstdint>
@@ -49,6 +50,13 @@ class Rasterizer {
   // frames). Fails for a bad size or camera, naming it.
   Status render(const Scene& scene, const Camera& camera, int width, int height,
                 const GBufferChannels& channels, GBuffer& out, RasterStats& stats);
+
+  // The reduced G-buffer (see gbuffer.hpp) of the frame last rendered, taken straight from the
+  // visibility buffer: per factor × factor block the nearest foreground pixel's depth and, with
+  // `with_normals`, its face normal, bit-identical to reducing the full G-buffer (ao's
+  // downsample_gbuffer) but without resolving full-resolution normals for it. Materials and
+  // fragments stay empty. factor in [1, 8]; fails before any render().
+  Status resolve_reduced(int factor, bool with_normals, GBuffer& reduced);
 
  private:
   struct Impl;
