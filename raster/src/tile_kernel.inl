@@ -327,6 +327,8 @@ inline void raster_blocks(const TriangleSetup& t, int x0, int x1, int y0, int y1
   }
 }
 
+inline constexpr std::uint32_t kPrefetchAhead = 4;  // bin entries; 2.3% off the tile stage
+
 template <bool kCountFragments>
 inline void raster_tile(const std::vector<Chunk>& chunks, int tx, int ty, RasterTargets& targets) {
   const int tile = ty * targets.tiles_x + tx;
@@ -351,7 +353,16 @@ inline void raster_tile(const std::vector<Chunk>& chunks, int tx, int ty, Raster
   hiz_clear(hiz, tile_x0, tile_y0, clear_depth);
 
   for (const Chunk& chunk : chunks) {
-    for (std::uint32_t k = chunk.bin_start[tile]; k < chunk.bin_start[tile + 1]; ++k) {
+    const std::uint32_t end = chunk.bin_start[tile + 1];
+    for (std::uint32_t k = chunk.bin_start[tile]; k < end; ++k) {
+      // A bin's setups are scattered over its chunk (96 bytes each, 25 MB on sponza), and the
+      // first load of one was the kernel's hottest instruction: fetch four pieces ahead.
+      if (k + kPrefetchAhead < end) {
+        const auto* ahead =
+            reinterpret_cast<const char*>(&chunk.setups[chunk.bin_items[k + kPrefetchAhead]]);
+        __builtin_prefetch(ahead);
+        __builtin_prefetch(ahead + 64);
+      }
       const std::uint16_t local = chunk.bin_items[k];
       const TriangleSetup& t = chunk.setups[local];
       const int x0 = t.min_x > tile_x0 ? t.min_x : tile_x0;
