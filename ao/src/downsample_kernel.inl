@@ -55,7 +55,8 @@ inline void pick_group(const KernelParams& p, int x0, int y_begin, int y_end, st
     } else {
       vfloat even_a, odd_a, even_b, odd_b;
       deinterleave(load(src), load(src + kLanes), even_a, odd_a);
-      deinterleave(load(src + 2 * kLanes), load(src + 3 * kLanes), even_b, odd_b);
+      deinterleave(load(src + std::ptrdiff_t{2} * kLanes), load(src + std::ptrdiff_t{3} * kLanes),
+                   even_b, odd_b);
       deinterleave(even_a, even_b, pixel[0], pixel[2]);
       deinterleave(odd_a, odd_b, pixel[1], pixel[3]);
     }
