@@ -198,6 +198,16 @@ inline vint bitcast_i(vfloat a) {
   return {_mm256_castps_si256(a.v)};
 }
 
+// A non-temporal store (no read-for-ownership); `p` must be 16-byte aligned, which is all
+// std::vector's allocator guarantees, so it is two 128-bit streams.
+inline void stream(float* p, vfloat a) {
+  _mm_stream_ps(p, _mm256_castps256_ps128(a.v));
+  _mm_stream_ps(p + 4, _mm256_extractf128_ps(a.v, 1));
+}
+// Orders earlier stream() stores before later stores (another thread reads them next).
+inline void stream_fence() {
+  _mm_sfence();
+}
 // Lanes [a, b] split by parity: even = a0 a2 ... b6, odd = a1 a3 ... b7. The in-lane shuffle
 // leaves the 64-bit halves as a0a2 b0b2 a4a6 b4b6; the cross-lane permute puts them in order.
 inline void deinterleave(vfloat a, vfloat b, vfloat& even, vfloat& odd) {

@@ -206,6 +206,18 @@ inline vint bitcast_i(vfloat a) {
 }
 
 // base[idx] for active lanes, 0 for inactive ones (inactive indices are never read).
+// A non-temporal store (no read-for-ownership); `p` must be 16-byte aligned, which is all
+// std::vector's allocator guarantees, so it is four 128-bit streams.
+inline void stream(float* p, vfloat a) {
+  _mm_stream_ps(p, _mm512_castps512_ps128(a.v));
+  _mm_stream_ps(p + 4, _mm512_extractf32x4_ps(a.v, 1));
+  _mm_stream_ps(p + 8, _mm512_extractf32x4_ps(a.v, 2));
+  _mm_stream_ps(p + 12, _mm512_extractf32x4_ps(a.v, 3));
+}
+// Orders earlier stream() stores before later stores (another thread reads them next).
+inline void stream_fence() {
+  _mm_sfence();
+}
 // Lanes [a, b] split by parity: even = a0 a2 ... b14, odd = a1 a3 ... b15.
 inline void deinterleave(vfloat a, vfloat b, vfloat& even, vfloat& odd) {
   const __m512i even_index =

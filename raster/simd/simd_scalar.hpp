@@ -283,6 +283,12 @@ inline vint bitcast_i(vfloat a) {
 }
 
 // base[idx] for active lanes, 0 for inactive ones (inactive indices are never read).
+// A store that need not keep the line in cache (a plain store here); `p` is 16-byte aligned.
+inline void stream(float* p, vfloat a) {
+  store(p, a);
+}
+// Orders earlier stream() stores before later stores.
+inline void stream_fence() {}
 // Lanes [a, b] split by parity: even = a0 a2 ... b(n-2), odd = a1 a3 ... b(n-1).
 inline void deinterleave(vfloat a, vfloat b, vfloat& even, vfloat& odd) {
   for (int i = 0; i < kLanes / 2; ++i) {

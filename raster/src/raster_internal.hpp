@@ -119,6 +119,12 @@ struct ResolveOutputs {
   std::uint16_t* material = nullptr;
 };
 
+// One worker's tile-sized raster scratch (see raster_tile).
+struct alignas(64) TileScratch {
+  float inv_w[kTileSize * kTileSize];
+  std::uint32_t ids[kTileSize * kTileSize];
+};
+
 // The reduced resolve's destination (Rasterizer::resolve_reduced): per reduced pixel the
 // nearest foreground pixel of its block. Rows are tight (stride = width).
 struct ReducedOutputs {
@@ -139,10 +145,11 @@ struct Kernels {
   void (*transform)(const float* positions, std::size_t count, const float* matrix,
                     const ScreenMapping& mapping, VertexBuffer& out, std::size_t out_begin);
   // Rasterizes every chunk's bin of tile (tx, ty) into the targets, in chunk order.
-  void (*raster_tile)(const std::vector<Chunk>& chunks, int tx, int ty, RasterTargets& targets);
+  void (*raster_tile)(const std::vector<Chunk>& chunks, int tx, int ty, RasterTargets& targets,
+                      TileScratch& scratch);
   // The same, also counting covered pixel centres into targets.fragments (diagnostics).
   void (*raster_tile_counting)(const std::vector<Chunk>& chunks, int tx, int ty,
-                               RasterTargets& targets);
+                               RasterTargets& targets, TileScratch& scratch);
   // Resolves tile (tx, ty) into linear depth and, where the pointers are non-null, normals and
   // material ids.
   void (*resolve_tile)(const RasterTargets& targets, const FlatAttributes& attributes, int tx,

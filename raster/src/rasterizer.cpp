@@ -70,6 +70,7 @@ struct Rasterizer::Impl {
   VertexBuffer vertices;
   std::vector<Chunk> chunks;
   RasterTargets targets;
+  std::vector<TileScratch> tile_scratch;  // one per worker
   FlatAttributes attributes;
 
   void prepare_instances(const Scene& scene, const Camera& camera);
@@ -354,9 +355,11 @@ Status Rasterizer::render(const Scene& scene, const Camera& camera, int width, i
 
   start = std::chrono::steady_clock::now();
   // Tile columns of one row are adjacent in memory; dynamic scheduling balances busy tiles.
-  im.context.pool().parallel_for(t.tile_written.size(), [&](std::size_t tile, int) {
+  im.tile_scratch.resize(static_cast<std::size_t>(im.context.threads()));
+  im.context.pool().parallel_for(t.tile_written.size(), [&](std::size_t tile, int worker) {
     (channels.fragments ? im.kernels.raster_tile_counting : im.kernels.raster_tile)(
-        im.chunks, static_cast<int>(tile % t.tiles_x), static_cast<int>(tile / t.tiles_x), t);
+        im.chunks, static_cast<int>(tile % t.tiles_x), static_cast<int>(tile / t.tiles_x), t,
+        im.tile_scratch[static_cast<std::size_t>(worker)]);
   });
   stats.raster_ms = elapsed_ms(start);
 

@@ -66,6 +66,22 @@ inline std::int64_t floor_div_subpixel(std::int64_t value) {
   return value >> kSubpixelBits;
 }
 
+// ---- the tile being rasterized --------------------------------------------------------------
+
+// Where one tile's 1/w and ids are rasterized: a per-worker tile-sized scratch that stays in
+// cache (copied to the frame's visibility buffer when the tile is done), or, while counting
+// fragments, the frame's buffers themselves. Pixel (x, y) of the image is at at(x, y).
+struct TileView {
+  float* inv_w = nullptr;
+  std::uint32_t* ids = nullptr;
+  std::uint16_t* fragments = nullptr;  // counting kernel only
+  std::size_t stride = 0;
+  int x0 = 0, y0 = 0;  // the tile's first pixel
+  std::size_t at(int x, int y) const {
+    return static_cast<std::size_t>(y - y0) * stride + static_cast<std::size_t>(x - x0);
+  }
+};
+
 // ---- hierarchical Z -------------------------------------------------------------------------
 
 inline constexpr int kBlocksPerSide = kTileSize / kBlockSize;
@@ -93,15 +109,14 @@ inline void hiz_clear(TileHiZ& hiz, int tile_x0, int tile_y0, float clear_depth)
   hiz.tile_y0 = tile_y0;
 }
 
-inline float hiz_block(TileHiZ& hiz, const RasterTargets& targets, int block) {
+inline float hiz_block(TileHiZ& hiz, const TileView& view, int block) {
   const std::uint64_t bit = std::uint64_t{1} << block;
   if ((hiz.dirty & bit) != 0) {
-    const std::size_t stride = targets.stride;
+    const std::size_t stride = view.stride;
     const unsigned index = static_cast<unsigned>(block);  // 0..63: unsigned / and % are shifts
-    const float* p =
-        targets.inv_w.data() +
-        static_cast<std::size_t>(hiz.tile_y0 + (index / kBlocksPerSide) * kBlockSize) * stride +
-        static_cast<std::size_t>(hiz.tile_x0 + (index % kBlocksPerSide) * kBlockSize);
+    const float* p = view.inv_w +
+                     static_cast<std::size_t>((index / kBlocksPerSide) * kBlockSize) * stride +
+                     static_cast<std::size_t>((index % kBlocksPerSide) * kBlockSize);
     vfloat m = load(p);
     for (int r = 1; r < kBlockSize; ++r) m = min(m, load(p + r * stride));
     hiz.farthest[block] = reduce_min(m);
@@ -133,15 +148,15 @@ inline double depth_upper_bound(double start, double dx, double dy, int cols, in
 
 // True when the triangle's pixels [x0, x1] × [y0, y1] (tile-clamped) all lie in blocks whose
 // stored depth is provably at least every depth it computes there.
-inline bool hiz_occluded(TileHiZ& hiz, const RasterTargets& targets, const TriangleSetup& t, int x0,
-                         int y0, int x1, int y1) {
+inline bool hiz_occluded(TileHiZ& hiz, const TileView& view, const TriangleSetup& t, int x0, int y0,
+                         int x1, int y1) {
   const double start = t.depth_origin + t.depth_dx * x0 + t.depth_dy * y0;
   const double bound = depth_upper_bound(start, t.depth_dx, t.depth_dy, x1 - x0, y1 - y0);
   const int bx0 = block_of(x0 - hiz.tile_x0), bx1 = block_of(x1 - hiz.tile_x0);
   const int by0 = block_of(y0 - hiz.tile_y0), by1 = block_of(y1 - hiz.tile_y0);
   for (int by = by0; by <= by1; ++by) {
     for (int bx = bx0; bx <= bx1; ++bx) {
-      if (!(bound <= static_cast<double>(hiz_block(hiz, targets, by * kBlocksPerSide + bx))))
+      if (!(bound <= static_cast<double>(hiz_block(hiz, view, by * kBlocksPerSide + bx))))
         return false;
     }
   }
@@ -188,14 +203,14 @@ inline bool block_rejected(const std::int64_t* at, const BlockEdges& b) {
 template <bool kCountFragments>
 inline void raster_block(const TriangleSetup& t, const std::int64_t* at, const BlockEdges& edges,
                          int bx, int by, int x0, int x1, int y0, int y1, std::uint32_t id,
-                         RasterTargets& targets, TileHiZ& hiz) {
+                         const TileView& view, TileHiZ& hiz) {
   const double depth_block = t.depth_origin + t.depth_dx * bx + t.depth_dy * by;
   const int block = hiz_index(bx - hiz.tile_x0, by - hiz.tile_y0);
   // The hierarchical Z first: a hidden block then costs no int32 edge set-up.
   if constexpr (!kCountFragments) {
     const double bound =
         depth_upper_bound(depth_block, t.depth_dx, t.depth_dy, kBlockSize - 1, kBlockSize - 1);
-    if (bound <= static_cast<double>(hiz_block(hiz, targets, block))) return;
+    if (bound <= static_cast<double>(hiz_block(hiz, view, block))) return;
   }
   vint edge_row[3];
   vint edge_dy[3];
@@ -229,17 +244,16 @@ inline void raster_block(const TriangleSetup& t, const std::int64_t* at, const B
       vmask covered = in_x;
       for (int c = 0; c < crossing; ++c) covered = covered & ge_zero(edge_row[c]);
       if (any(covered)) {
-        const std::size_t offset = static_cast<std::size_t>(y) * targets.stride + bx;
+        const std::size_t offset = view.at(bx, y);
         if constexpr (kCountFragments) {
           for (int mask = bits(covered); mask != 0; mask &= mask - 1) {
-            std::uint16_t& count =
-                targets.fragments[offset + static_cast<std::size_t>(
-                                               __builtin_ctz(static_cast<unsigned>(mask)))];
+            std::uint16_t& count = view.fragments[offset + static_cast<std::size_t>(__builtin_ctz(
+                                                               static_cast<unsigned>(mask)))];
             if (count != 0xFFFF) ++count;
           }
         }
-        float* depth_ptr = targets.inv_w.data() + offset;
-        float* id_ptr = reinterpret_cast<float*>(targets.ids.data() + offset);
+        float* depth_ptr = view.inv_w + offset;
+        float* id_ptr = reinterpret_cast<float*>(view.ids + offset);
         const vfloat depth = splat(depth_base + depth_step_y * static_cast<float>(j)) + depth_lanes;
         const vmask pass = covered & (depth > load(depth_ptr));
         store(depth_ptr, select(pass, depth, load(depth_ptr)));
@@ -256,7 +270,7 @@ inline void raster_block(const TriangleSetup& t, const std::int64_t* at, const B
 // triangles have x deltas under 8 pixels, which bounds every edge value in the span to int32.
 template <bool kCountFragments>
 inline void raster_span_rows(const TriangleSetup& t, int span_x, int x0, int x1, int y0, int y1,
-                             std::uint32_t id, RasterTargets& targets, TileHiZ& hiz) {
+                             std::uint32_t id, const TileView& view, TileHiZ& hiz) {
   vint edge[3];
   vint edge_dy[3];
   for (int e = 0; e < 3; ++e) {
@@ -278,16 +292,17 @@ inline void raster_span_rows(const TriangleSetup& t, int span_x, int x0, int x1,
   for (int y = y0; y <= y1; ++y) {
     const vmask covered = in_x & ge_zero(edge[0]) & ge_zero(edge[1]) & ge_zero(edge[2]);
     if (any(covered)) {
-      const std::size_t offset = static_cast<std::size_t>(y) * targets.stride + span_x;
+      const std::size_t offset = view.at(span_x, y);
       if constexpr (kCountFragments) {
         for (int mask = bits(covered); mask != 0; mask &= mask - 1) {
-          std::uint16_t& count = targets.fragments[offset + static_cast<std::size_t>(__builtin_ctz(
-                                                                static_cast<unsigned>(mask)))];
+          std::uint16_t& count =
+              view.fragments[offset +
+                             static_cast<std::size_t>(__builtin_ctz(static_cast<unsigned>(mask)))];
           if (count != 0xFFFF) ++count;
         }
       }
-      float* depth_ptr = targets.inv_w.data() + offset;
-      float* id_ptr = reinterpret_cast<float*>(targets.ids.data() + offset);
+      float* depth_ptr = view.inv_w + offset;
+      float* id_ptr = reinterpret_cast<float*>(view.ids + offset);
       const vfloat depth =
           splat(depth_base + depth_step_y * static_cast<float>(y - y0)) + depth_lanes;
       const vfloat stored = load(depth_ptr);
@@ -313,14 +328,14 @@ inline void raster_span_rows(const TriangleSetup& t, int span_x, int x0, int x1,
 // depth set-up.
 template <bool kCountFragments>
 inline void raster_blocks(const TriangleSetup& t, int x0, int x1, int y0, int y1, std::uint32_t id,
-                          RasterTargets& targets, TileHiZ& hiz) {
+                          const TileView& view, TileHiZ& hiz) {
   const int bx0 = x0 & ~(kBlockSize - 1), by0 = y0 & ~(kBlockSize - 1);
   BlockEdges edges = block_edges_at(t, bx0, by0);
   for (int by = by0; by <= y1; by += kBlockSize) {
     std::int64_t at[3] = {edges.at[0], edges.at[1], edges.at[2]};
     for (int bx = bx0; bx <= x1; bx += kBlockSize) {
       if (!block_rejected(at, edges))
-        raster_block<kCountFragments>(t, at, edges, bx, by, x0, x1, y0, y1, id, targets, hiz);
+        raster_block<kCountFragments>(t, at, edges, bx, by, x0, x1, y0, y1, id, view, hiz);
       for (int e = 0; e < 3; ++e) at[e] += edges.block_dx[e];
     }
     for (int e = 0; e < 3; ++e) edges.at[e] += edges.block_dy[e];
@@ -330,7 +345,8 @@ inline void raster_blocks(const TriangleSetup& t, int x0, int x1, int y0, int y1
 inline constexpr std::uint32_t kPrefetchAhead = 4;  // bin entries; 2.3% off the tile stage
 
 template <bool kCountFragments>
-inline void raster_tile(const std::vector<Chunk>& chunks, int tx, int ty, RasterTargets& targets) {
+inline void raster_tile(const std::vector<Chunk>& chunks, int tx, int ty, RasterTargets& targets,
+                        TileScratch& scratch) {
   const int tile = ty * targets.tiles_x + tx;
   const int tile_x0 = tx * kTileSize, tile_y0 = ty * kTileSize;
   bool any_triangle = false;
@@ -340,18 +356,33 @@ inline void raster_tile(const std::vector<Chunk>& chunks, int tx, int ty, Raster
   targets.tile_written[tile] = any_triangle ? 1 : 0;
   if (!any_triangle) return;  // empty tiles cost nothing; resolve writes their background
 
+  const std::size_t first = static_cast<std::size_t>(tile_y0) * targets.stride + tile_x0;
+  TileView view;
+  view.x0 = tile_x0;
+  view.y0 = tile_y0;
+  if constexpr (kCountFragments) {
+    view.inv_w = targets.inv_w.data() + first;
+    view.ids = targets.ids.data() + first;
+    view.fragments = targets.fragments.data() + first;
+    view.stride = targets.stride;
+  } else {
+    // The frame's buffers are 16 MB at 1080p and out of cache by the time a tile starts, so
+    // clearing them in place read every line first; the scratch stays in L1/L2.
+    view.inv_w = scratch.inv_w;
+    view.ids = scratch.ids;
+    view.stride = kTileSize;
+  }
   const float clear_depth = targets.clear_inv_w;
   for (int y = 0; y < kTileSize; ++y) {
-    const std::size_t row = static_cast<std::size_t>(tile_y0 + y) * targets.stride + tile_x0;
+    const std::size_t row = static_cast<std::size_t>(y) * view.stride;
     for (int x = 0; x < kTileSize; ++x) {
-      targets.inv_w[row + x] = clear_depth;
-      targets.ids[row + x] = kBackgroundId;
-      if constexpr (kCountFragments) targets.fragments[row + x] = 0;
+      view.inv_w[row + x] = clear_depth;
+      view.ids[row + x] = kBackgroundId;
+      if constexpr (kCountFragments) view.fragments[row + x] = 0;
     }
   }
   TileHiZ hiz;
   hiz_clear(hiz, tile_x0, tile_y0, clear_depth);
-
   for (const Chunk& chunk : chunks) {
     const std::uint32_t end = chunk.bin_start[tile + 1];
     for (std::uint32_t k = chunk.bin_start[tile]; k < end; ++k) {
@@ -372,16 +403,29 @@ inline void raster_tile(const std::vector<Chunk>& chunks, int tx, int ty, Raster
       const std::uint32_t id = chunk.first_id + local;
       // Fragment counts include hidden pixels, so only the plain kernel uses the hierarchical Z.
       if constexpr (!kCountFragments) {
-        if (hiz_occluded(hiz, targets, t, x0, y0, x1, y1)) continue;
+        if (hiz_occluded(hiz, view, t, x0, y0, x1, y1)) continue;
       }
       if (t.narrow) {
         // At most 8 pixels wide: one 8-lane span per row, kept inside this tile.
         const int span_x = x0 < tile_x0 + kTileSize - kLanes ? x0 : tile_x0 + kTileSize - kLanes;
-        raster_span_rows<kCountFragments>(t, span_x, x0, x1, y0, y1, id, targets, hiz);
+        raster_span_rows<kCountFragments>(t, span_x, x0, x1, y0, y1, id, view, hiz);
         continue;
       }
-      raster_blocks<kCountFragments>(t, x0, x1, y0, y1, id, targets, hiz);
+      raster_blocks<kCountFragments>(t, x0, x1, y0, y1, id, view, hiz);
     }
+  }
+  if constexpr (!kCountFragments) {
+    // Streaming stores: the lines go to memory without being read first.
+    for (int y = 0; y < kTileSize; ++y) {
+      const std::size_t src = static_cast<std::size_t>(y) * kTileSize;
+      const std::size_t dst = first + static_cast<std::size_t>(y) * targets.stride;
+      for (int x = 0; x < kTileSize; x += kLanes) {
+        stream(targets.inv_w.data() + dst + x, load(scratch.inv_w + src + x));
+        stream(reinterpret_cast<float*>(targets.ids.data() + dst + x),
+               load(reinterpret_cast<const float*>(scratch.ids + src + x)));
+      }
+    }
+    stream_fence();
   }
 }
 
