@@ -144,16 +144,17 @@ struct Kernels {
   // matrix and writes vertices [out_begin, out_begin + count) of `out`.
   void (*transform)(const float* positions, std::size_t count, const float* matrix,
                     const ScreenMapping& mapping, VertexBuffer& out, std::size_t out_begin);
-  // Rasterizes every chunk's bin of tile (tx, ty) into the targets, in chunk order.
+  // Rasterizes every chunk's bin of tile (tx, ty), in chunk order, in the worker's scratch, then
+  // resolves the tile into linear depth and, where the pointers are non-null, normals and
+  // material ids, and copies it to the targets' visibility buffer.
   void (*raster_tile)(const std::vector<Chunk>& chunks, int tx, int ty, RasterTargets& targets,
-                      TileScratch& scratch);
-  // The same, also counting covered pixel centres into targets.fragments (diagnostics).
+                      TileScratch& scratch, const FlatAttributes& attributes,
+                      const ResolveOutputs& out);
+  // The same in the targets themselves, also counting covered pixel centres into
+  // targets.fragments (diagnostics).
   void (*raster_tile_counting)(const std::vector<Chunk>& chunks, int tx, int ty,
-                               RasterTargets& targets, TileScratch& scratch);
-  // Resolves tile (tx, ty) into linear depth and, where the pointers are non-null, normals and
-  // material ids.
-  void (*resolve_tile)(const RasterTargets& targets, const FlatAttributes& attributes, int tx,
-                       int ty, const ResolveOutputs& out);
+                               RasterTargets& targets, TileScratch& scratch,
+                               const FlatAttributes& attributes, const ResolveOutputs& out);
   // Resolves reduced row y, whose blocks span full rows [y_begin, y_end).
   void (*resolve_reduced_row)(const RasterTargets& targets, const FlatAttributes& attributes,
                               const ReducedOutputs& out, int y, int y_begin, int y_end);

@@ -75,7 +75,7 @@ struct Rasterizer::Impl {
 
   void prepare_instances(const Scene& scene, const Camera& camera);
   void transform(const ScreenMapping& mapping);
-  void resolve(const GBufferChannels& channels, GBuffer& out);
+  ResolveOutputs prepare_outputs(const GBufferChannels& channels, GBuffer& out);
   void resolve_fragments(int tx, int ty, std::uint16_t* fragments) const;
 };
 
@@ -146,7 +146,8 @@ void Rasterizer::Impl::transform(const ScreenMapping& mapping) {
   });
 }
 
-void Rasterizer::Impl::resolve(const GBufferChannels& channels, GBuffer& out) {
+// Sizes the requested G-buffer planes (the tile stage fills them) and drops the others.
+ResolveOutputs Rasterizer::Impl::prepare_outputs(const GBufferChannels& channels, GBuffer& out) {
   const int w = targets.width, h = targets.height;
   const std::size_t n = static_cast<std::size_t>(w) * h;
   out.width = w;
@@ -179,13 +180,7 @@ void Rasterizer::Impl::resolve(const GBufferChannels& channels, GBuffer& out) {
     dst.normal_z = out.normal_z.data();
   }
   if (channels.materials) dst.material = out.material.data();
-  const std::size_t tile_count = static_cast<std::size_t>(targets.tiles_x) * targets.tiles_y;
-  context.pool().parallel_for(tile_count, [&](std::size_t tile, int) {
-    const int tx = static_cast<int>(tile % targets.tiles_x),
-              ty = static_cast<int>(tile / targets.tiles_x);
-    kernels.resolve_tile(targets, attributes, tx, ty, dst);
-    if (channels.fragments) resolve_fragments(tx, ty, out.fragments.data());
-  });
+  return dst;
 }
 
 // Diagnostics only: the per-pixel fragment counts, copied to tight rows.
@@ -354,18 +349,21 @@ Status Rasterizer::render(const Scene& scene, const Camera& camera, int width, i
   stats.bin_ms = elapsed_ms(start);
 
   start = std::chrono::steady_clock::now();
-  // Tile columns of one row are adjacent in memory; dynamic scheduling balances busy tiles.
-  im.tile_scratch.resize(static_cast<std::size_t>(im.context.threads()));
-  im.context.pool().parallel_for(t.tile_written.size(), [&](std::size_t tile, int worker) {
-    (channels.fragments ? im.kernels.raster_tile_counting : im.kernels.raster_tile)(
-        im.chunks, static_cast<int>(tile % t.tiles_x), static_cast<int>(tile / t.tiles_x), t,
-        im.tile_scratch[static_cast<std::size_t>(worker)]);
-  });
-  stats.raster_ms = elapsed_ms(start);
+  const ResolveOutputs outputs = im.prepare_outputs(channels, out);
+  stats.resolve_ms = elapsed_ms(start);
 
   start = std::chrono::steady_clock::now();
-  im.resolve(channels, out);
-  stats.resolve_ms = elapsed_ms(start);
+  // Tile columns of one row are adjacent in memory; dynamic scheduling balances busy tiles. Each
+  // tile is resolved into `out` as soon as it is rasterized, while it is still in cache.
+  im.tile_scratch.resize(static_cast<std::size_t>(im.context.threads()));
+  im.context.pool().parallel_for(t.tile_written.size(), [&](std::size_t tile, int worker) {
+    const int tx = static_cast<int>(tile % t.tiles_x), ty = static_cast<int>(tile / t.tiles_x);
+    (channels.fragments ? im.kernels.raster_tile_counting : im.kernels.raster_tile)(
+        im.chunks, tx, ty, t, im.tile_scratch[static_cast<std::size_t>(worker)], im.attributes,
+        outputs);
+    if (channels.fragments) im.resolve_fragments(tx, ty, out.fragments.data());
+  });
+  stats.raster_ms = elapsed_ms(start);
   return {};
 }
 

@@ -342,11 +342,75 @@ inline void raster_blocks(const TriangleSetup& t, int x0, int x1, int y0, int y1
   }
 }
 
+// ---- resolve ------------------------------------------------------------------------------
+
+// Normals and material bits of 8 pixels from their attribute records. Neighbouring pixels mostly
+// show the same triangle, so when all 8 ids agree one record is read and broadcast.
+inline void fetch_attributes(const FlatAttributes& attributes, vint id, vmask drawn,
+                             vfloat out[4]) {
+  const float* records = attributes.records.data();
+  const std::int32_t first = first_lane(id);
+  if (all(drawn & (id == splat_i(first)))) {
+    const float* r = records + FlatAttributes::kRecord * static_cast<std::uint32_t>(first);
+    for (int c = 0; c < 4; ++c) out[c] = splat(r[c]);
+    return;
+  }
+  if (!any(drawn)) {
+    for (int c = 0; c < 4; ++c) out[c] = splat(0.0f);
+    return;
+  }
+  gather_records4(records, id, drawn, out);
+}
+
+// Linear depth = 1 / (1/w), face normals and material ids for one tile, read from `view` (null:
+// nothing was drawn into the tile); background gets 0 (and kNoMaterial). Output rows are tight
+// (stride = width): the last group of a row is stored masked, since the next row's pixels may
+// belong to another thread's tile.
+inline void resolve_tile(const TileView* view, const RasterTargets& targets,
+                         const FlatAttributes& attributes, int tx, int ty,
+                         const ResolveOutputs& out) {
+  const int width = targets.width;
+  const int x0 = tx * kTileSize, y0 = ty * kTileSize;
+  const int x1 = x0 + kTileSize < width ? x0 + kTileSize : width;
+  const int y1 = y0 + kTileSize < targets.height ? y0 + kTileSize : targets.height;
+  const vint background = splat_i(static_cast<std::int32_t>(kBackgroundId));
+  const vint no_material = splat_i(0xFFFF);
+  const bool want_attributes = out.normal_x != nullptr || out.material != nullptr;
+  for (int y = y0; y < y1; ++y) {
+    const std::size_t dst = static_cast<std::size_t>(y) * width;
+    for (int x = x0; x < x1; x += kLanes) {
+      const vmask lanes = mask_first(x1 - x);
+      const std::size_t src = view != nullptr ? view->at(x, y) : 0;
+      const vint id = view != nullptr
+                          ? load_i(reinterpret_cast<const std::int32_t*>(view->ids + src))
+                          : background;
+      const vmask drawn = !(id == background);
+      const vfloat inv_w = view != nullptr ? load(view->inv_w + src) : splat(1.0f);
+      store_masked(out.depth + dst + x, lanes, select(drawn, splat(1.0f) / inv_w, splat(0.0f)));
+      if (!want_attributes) continue;
+      vfloat a[4];
+      fetch_attributes(attributes, id, drawn, a);
+      if (out.normal_x != nullptr) {
+        store_masked(out.normal_x + dst + x, lanes, a[0]);
+        store_masked(out.normal_y + dst + x, lanes, a[1]);
+        store_masked(out.normal_z + dst + x, lanes, a[2]);
+      }
+      if (out.material != nullptr) {
+        store_u16_first(out.material + dst + x, select(drawn, bitcast_i(a[3]), no_material),
+                        x1 - x);
+      }
+    }
+  }
+}
+
+// ---- tile stage ---------------------------------------------------------------------------
+
 inline constexpr std::uint32_t kPrefetchAhead = 4;  // bin entries; 2.3% off the tile stage
 
 template <bool kCountFragments>
 inline void raster_tile(const std::vector<Chunk>& chunks, int tx, int ty, RasterTargets& targets,
-                        TileScratch& scratch) {
+                        TileScratch& scratch, const FlatAttributes& attributes,
+                        const ResolveOutputs& out) {
   const int tile = ty * targets.tiles_x + tx;
   const int tile_x0 = tx * kTileSize, tile_y0 = ty * kTileSize;
   bool any_triangle = false;
@@ -354,7 +418,10 @@ inline void raster_tile(const std::vector<Chunk>& chunks, int tx, int ty, Raster
     if (chunk.bin_start[tile + 1] != chunk.bin_start[tile]) any_triangle = true;
   }
   targets.tile_written[tile] = any_triangle ? 1 : 0;
-  if (!any_triangle) return;  // empty tiles cost nothing; resolve writes their background
+  if (!any_triangle) {  // empty tiles cost nothing but writing their background
+    resolve_tile(nullptr, targets, attributes, tx, ty, out);
+    return;
+  }
 
   const std::size_t first = static_cast<std::size_t>(tile_y0) * targets.stride + tile_x0;
   TileView view;
@@ -414,8 +481,11 @@ inline void raster_tile(const std::vector<Chunk>& chunks, int tx, int ty, Raster
       raster_blocks<kCountFragments>(t, x0, x1, y0, y1, id, view, hiz);
     }
   }
+  // Resolved while the tile is still in cache.
+  resolve_tile(&view, targets, attributes, tx, ty, out);
   if constexpr (!kCountFragments) {
-    // Streaming stores: the lines go to memory without being read first.
+    // The visibility buffer stays for Rasterizer::resolve_reduced. Streaming stores: the lines
+    // go to memory without being read first.
     for (int y = 0; y < kTileSize; ++y) {
       const std::size_t src = static_cast<std::size_t>(y) * kTileSize;
       const std::size_t dst = first + static_cast<std::size_t>(y) * targets.stride;
@@ -426,67 +496,6 @@ inline void raster_tile(const std::vector<Chunk>& chunks, int tx, int ty, Raster
       }
     }
     stream_fence();
-  }
-}
-
-// ---- resolve ------------------------------------------------------------------------------
-
-// Normals and material bits of 8 pixels from their attribute records. Neighbouring pixels mostly
-// show the same triangle, so when all 8 ids agree one record is read and broadcast.
-inline void fetch_attributes(const FlatAttributes& attributes, vint id, vmask drawn,
-                             vfloat out[4]) {
-  const float* records = attributes.records.data();
-  const std::int32_t first = first_lane(id);
-  if (all(drawn & (id == splat_i(first)))) {
-    const float* r = records + FlatAttributes::kRecord * static_cast<std::uint32_t>(first);
-    for (int c = 0; c < 4; ++c) out[c] = splat(r[c]);
-    return;
-  }
-  if (!any(drawn)) {
-    for (int c = 0; c < 4; ++c) out[c] = splat(0.0f);
-    return;
-  }
-  gather_records4(records, id, drawn, out);
-}
-
-// Linear depth = 1 / (1/w), face normals and material ids for one tile; background gets 0 (and
-// kNoMaterial). Output rows are tight (stride = width): the last group of a row is stored
-// masked, since the next row's pixels may belong to another thread's tile.
-inline void resolve_tile(const RasterTargets& targets, const FlatAttributes& attributes, int tx,
-                         int ty, const ResolveOutputs& out) {
-  const int width = targets.width;
-  const int x0 = tx * kTileSize, y0 = ty * kTileSize;
-  const int x1 = x0 + kTileSize < width ? x0 + kTileSize : width;
-  const int y1 = y0 + kTileSize < targets.height ? y0 + kTileSize : targets.height;
-  const bool written =
-      targets.tile_written[static_cast<std::size_t>(ty) * targets.tiles_x + tx] != 0;
-  const vint background = splat_i(static_cast<std::int32_t>(kBackgroundId));
-  const vint no_material = splat_i(0xFFFF);
-  const bool want_attributes = out.normal_x != nullptr || out.material != nullptr;
-  for (int y = y0; y < y1; ++y) {
-    const std::size_t src = static_cast<std::size_t>(y) * targets.stride;
-    const std::size_t dst = static_cast<std::size_t>(y) * width;
-    for (int x = x0; x < x1; x += kLanes) {
-      const vmask lanes = mask_first(x1 - x);
-      const vint id =
-          written ? load_i(reinterpret_cast<const std::int32_t*>(targets.ids.data() + src + x))
-                  : background;
-      const vmask drawn = !(id == background);
-      const vfloat inv_w = written ? load(targets.inv_w.data() + src + x) : splat(1.0f);
-      store_masked(out.depth + dst + x, lanes, select(drawn, splat(1.0f) / inv_w, splat(0.0f)));
-      if (!want_attributes) continue;
-      vfloat a[4];
-      fetch_attributes(attributes, id, drawn, a);
-      if (out.normal_x != nullptr) {
-        store_masked(out.normal_x + dst + x, lanes, a[0]);
-        store_masked(out.normal_y + dst + x, lanes, a[1]);
-        store_masked(out.normal_z + dst + x, lanes, a[2]);
-      }
-      if (out.material != nullptr) {
-        store_u16_first(out.material + dst + x, select(drawn, bitcast_i(a[3]), no_material),
-                        x1 - x);
-      }
-    }
   }
 }
 

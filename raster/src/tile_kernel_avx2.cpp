@@ -13,8 +13,7 @@ using namespace softao::simd_avx2;
 
 const Kernels& avx2_kernels() {
   static const Kernels kernels{&avx2::transform_vertices, &avx2::raster_tile<false>,
-                               &avx2::raster_tile<true>, &avx2::resolve_tile,
-                               &avx2::resolve_reduced_row};
+                               &avx2::raster_tile<true>, &avx2::resolve_reduced_row};
   return kernels;
 }
 

@@ -13,8 +13,7 @@ using namespace softao::simd_scalar;
 
 const Kernels& scalar_kernels() {
   static const Kernels kernels{&scalar::transform_vertices, &scalar::raster_tile<false>,
-                               &scalar::raster_tile<true>, &scalar::resolve_tile,
-                               &scalar::resolve_reduced_row};
+                               &scalar::raster_tile<true>, &scalar::resolve_reduced_row};
   return kernels;
 }
 

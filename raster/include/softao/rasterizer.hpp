@@ -8,8 +8,9 @@
 //   3. raster     — per tile: each chunk's bin in submission order, 8×8 blocks with trivial
 //                   accept/reject, 8-pixel rows with exact integer edge functions (top-left
 //                   rule) and an early reverse depth test on 1/w
-//   4. resolve    — linear depth, and only the requested channels (normals, materials); on
-//                   request also a reduced G-buffer for half/quarter-resolution passes
+//   4. resolve    — per tile, right after its raster step while it is in cache: linear depth,
+//                   and only the requested channels (normals, materials); on request, after
+//                   the frame, also a reduced G-buffer for half/quarter-resolution passes
 // Results are bit-identical for any thread count and for the scalar and AVX2 paths.
 #pragma once
 #include <cstdint>
@@ -32,8 +33,8 @@ struct RasterStats {
   std::uint64_t triangles_culled = 0;      // back-facing or outside the view
   double transform_ms = 0.0;
   double bin_ms = 0.0;     // setup + clipping + binning
-  double raster_ms = 0.0;  // tile rasterization
-  double resolve_ms = 0.0;
+  double raster_ms = 0.0;   // tile rasterization, each tile's resolve included
+  double resolve_ms = 0.0;  // sizing the G-buffer planes the tiles resolve into
   double total_ms() const { return transform_ms + bin_ms + raster_ms + resolve_ms; }
 };
 
