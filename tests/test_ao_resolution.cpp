@@ -343,7 +343,8 @@ TEST_CASE("the rasterizer's reduced resolve equals downsampling its full G-buffe
   // with empty tiles (sky), aligned and unaligned sizes, every factor, path and thread count.
   const std::pair<std::string, std::pair<int, int>> cases[] = {
       {"cornell", {256, 128}}, {"cornell", {203, 61}}, {"spheres", {320, 180}},
-      {"spheres", {1, 1}},     {"city:6", {130, 70}},  {"default", {96, 200}}};
+      {"spheres", {1, 1}},     {"city:6", {130, 70}},  {"default", {96, 200}},
+      {"default", {200, 96}},  {"spheres", {136, 68}}};
   for (const auto& [name, size] : cases) {
     const auto [w, h] = size;
     const Scene scene = builtin(name);
@@ -376,6 +377,38 @@ TEST_CASE("the rasterizer's reduced resolve equals downsampling its full G-buffe
         }
         CHECK_FALSE(rasterizer.resolve_reduced(0, true, reduced).ok());
         CHECK_FALSE(rasterizer.resolve_reduced(9, true, reduced).ok());
+        // The same during render(): inside the tile tasks for f = 2, 4 dividing both sides,
+        // after them otherwise; with and without full-resolution normals alongside.
+        for (int factor = 2; factor <= 8; ++factor) {
+          for (bool full_normals : {false, true}) {
+            INFO(name << " " << w << "x" << h << " render factor " << factor << " threads "
+                      << threads << " full normals " << full_normals);
+            GBuffer expected;
+            REQUIRE(downsample_gbuffer(*context, full, factor, true, expected).ok());
+            GBufferChannels with_reduced;
+            with_reduced.normals = full_normals;
+            with_reduced.reduced_factor = factor;
+            with_reduced.reduced_normals = true;
+            GBuffer frame;
+            GBuffer frame_reduced;
+            REQUIRE(
+                rasterizer.render(scene, camera, w, h, with_reduced, frame, stats, &frame_reduced)
+                    .ok());
+            CHECK(same_bits(frame.depth, full.depth));
+            CHECK(frame.normal_x.empty() != full_normals);
+            REQUIRE(frame_reduced.width == expected.width);
+            REQUIRE(frame_reduced.height == expected.height);
+            CHECK(same_bits(frame_reduced.depth, expected.depth));
+            CHECK(same_bits(frame_reduced.normal_x, expected.normal_x));
+            CHECK(same_bits(frame_reduced.normal_y, expected.normal_y));
+            CHECK(same_bits(frame_reduced.normal_z, expected.normal_z));
+          }
+        }
+        GBufferChannels bad;
+        bad.reduced_factor = 2;
+        CHECK_FALSE(rasterizer.render(scene, camera, w, h, bad, full, stats).ok());
+        bad.reduced_factor = 9;
+        CHECK_FALSE(rasterizer.render(scene, camera, w, h, bad, full, stats, &reduced).ok());
       }
     }
   }

@@ -192,7 +192,6 @@ std::string stats_to_json(const RunStats& stats, const RenderOptions& options) {
       // Extras beyond the contract.
       .integer("triangles_culled", stats.counts.triangles_culled)
       .raw("raster_stages", stages.finish())
-      .ms("ao_downsample_ms", median_of(frames, [](const auto& f) { return f.ao_downsample_ms; }))
       .ms("ao_upsample_ms", median_of(frames, [](const auto& f) { return f.ao_upsample_ms; }))
       .ms("load_ms", stats.load_ms)
       .string("mode", to_string(stats.ao))

@@ -113,9 +113,16 @@ Status Renderer::render(const Scene& scene, const FrameSettings& settings, Frame
   channels.normals =
       (needs_normals(mode) && factor == 1) || settings.outputs.shaded || settings.outputs.normals;
   channels.materials = settings.outputs.shaded;
+  // The pass and the blur see only the reduced G-buffer. The rasterizer makes it from its
+  // visibility buffer, as downsample_gbuffer would from the full one (whichever channels that
+  // holds), so the result does not depend on the other requested outputs.
+  if (factor > 1) {
+    channels.reduced_factor = factor;
+    channels.reduced_normals = needs_normals(mode);
+  }
   auto start = std::chrono::steady_clock::now();
   if (Status s = rasterizer_.render(scene, settings.camera, settings.width, settings.height,
-                                    channels, result.gbuffer, timings.raster);
+                                    channels, result.gbuffer, timings.raster, &reduced_gbuffer_);
       !s) {
     return s;
   }
@@ -125,16 +132,6 @@ Status Renderer::render(const Scene& scene, const FrameSettings& settings, Frame
   // AO runs for every mode but kNone (benchmarks time it without writing it); kNone costs nothing
   // unless the caller asked to see the all-ones term.
   bool have_ao = false;
-  if (factor > 1) {
-    // The pass and the blur see only the reduced G-buffer. It is what downsample_gbuffer would
-    // make of the full one (whichever channels that holds), so the result does not depend on the
-    // other requested outputs.
-    start = std::chrono::steady_clock::now();
-    if (Status s = rasterizer_.resolve_reduced(factor, needs_normals(mode), reduced_gbuffer_); !s) {
-      return s;
-    }
-    timings.ao_downsample_ms = elapsed_ms(start);
-  }
   const GBuffer& ao_gbuffer = factor > 1 ? reduced_gbuffer_ : result.gbuffer;
   const Projection ao_projection =
       factor > 1 ? reduced_projection(result.projection, ao_gbuffer.width, ao_gbuffer.height)
@@ -204,7 +201,7 @@ Status Renderer::render(const Scene& scene, const FrameSettings& settings, Frame
       return s;
     }
     timings.ao_upsample_ms = elapsed_ms(start);
-    timings.ao_ms += timings.ao_downsample_ms + timings.ao_upsample_ms;
+    timings.ao_ms += timings.ao_upsample_ms;
   }
 
   if (settings.outputs.shaded) {

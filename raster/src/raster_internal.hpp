@@ -110,6 +110,20 @@ struct RasterTargets {
   float clear_inv_w = 0.0f;  // 1/far: the strict depth test then rejects everything beyond far
 };
 
+// The reduced resolve's destination (Rasterizer::resolve_reduced): per reduced pixel the
+// nearest foreground pixel of its block. Rows are tight (stride = width).
+struct ReducedOutputs {
+  int factor = 1;
+  int width = 0;                 // reduced
+  int height = 0;                // reduced
+  const int* columns = nullptr;  // width + 1 block begins (reduced_block_begin)
+  bool aligned_columns = false;  // columns[x] == factor * x for every x
+  float* depth = nullptr;
+  float* normal_x = nullptr;  // null: depth only
+  float* normal_y = nullptr;
+  float* normal_z = nullptr;
+};
+
 // The resolve's destination rows (stride = width); null channels are not resolved.
 struct ResolveOutputs {
   float* depth = nullptr;
@@ -117,25 +131,15 @@ struct ResolveOutputs {
   float* normal_y = nullptr;
   float* normal_z = nullptr;
   std::uint16_t* material = nullptr;
+  // Non-null: the tile stage also fills this reduced G-buffer (factor 2 or 4 dividing both
+  // image sides, so every block lies inside one tile).
+  const ReducedOutputs* reduced = nullptr;
 };
 
 // One worker's tile-sized raster scratch (see raster_tile).
 struct alignas(64) TileScratch {
   float inv_w[kTileSize * kTileSize];
   std::uint32_t ids[kTileSize * kTileSize];
-};
-
-// The reduced resolve's destination (Rasterizer::resolve_reduced): per reduced pixel the
-// nearest foreground pixel of its block. Rows are tight (stride = width).
-struct ReducedOutputs {
-  int factor = 1;
-  int width = 0;                 // reduced
-  const int* columns = nullptr;  // width + 1 block begins (reduced_block_begin)
-  bool aligned_columns = false;  // columns[x] == factor * x for every x
-  float* depth = nullptr;
-  float* normal_x = nullptr;  // null: depth only
-  float* normal_y = nullptr;
-  float* normal_z = nullptr;
 };
 
 // Kernel entry points, one set per instruction set (tile_kernel_scalar.cpp / _avx2.cpp).

@@ -71,11 +71,15 @@ struct Rasterizer::Impl {
   std::vector<Chunk> chunks;
   RasterTargets targets;
   std::vector<TileScratch> tile_scratch;  // one per worker
+  std::vector<int> reduced_columns;       // block table of the frame's reduced G-buffer
   FlatAttributes attributes;
 
   void prepare_instances(const Scene& scene, const Camera& camera);
   void transform(const ScreenMapping& mapping);
   ResolveOutputs prepare_outputs(const GBufferChannels& channels, GBuffer& out);
+  ReducedOutputs prepare_reduced(int factor, bool with_normals, GBuffer& reduced,
+                                 std::vector<int>& columns) const;
+  void reduce_after_tiles(const ReducedOutputs& out);
   void resolve_fragments(int tx, int ty, std::uint16_t* fragments) const;
 };
 
@@ -196,19 +200,26 @@ void Rasterizer::Impl::resolve_fragments(int tx, int ty, std::uint16_t* fragment
   }
 }
 
-Status Rasterizer::resolve_reduced(int factor, bool with_normals, GBuffer& reduced) {
-  constexpr int kMaxFactor = 8;
-  if (factor < 1 || factor > kMaxFactor) {
-    return Status::error("resolve_reduced: factor " + std::to_string(factor) + " is outside [1, " +
-                         std::to_string(kMaxFactor) + "]");
+namespace {
+
+constexpr int kMaxReducedFactor = 8;
+
+Status check_reduced_factor(const char* who, int factor) {
+  if (factor < 1 || factor > kMaxReducedFactor) {
+    return Status::error(std::string(who) + ": reduced factor " + std::to_string(factor) +
+                         " is outside [1, " + std::to_string(kMaxReducedFactor) + "]");
   }
-  Impl& im = *impl_;
-  const RasterTargets& t = im.targets;
-  if (t.width < 1 || t.height < 1) {
-    return Status::error("resolve_reduced: no frame has been rendered");
-  }
-  const int width = reduced_extent(t.width, factor);
-  const int height = reduced_extent(t.height, factor);
+  return {};
+}
+
+}  // namespace
+
+// Sizes the reduced planes and fills the kernels' description of them (`columns` holds the
+// block table it points to).
+ReducedOutputs Rasterizer::Impl::prepare_reduced(int factor, bool with_normals, GBuffer& reduced,
+                                                 std::vector<int>& columns) const {
+  const int width = reduced_extent(targets.width, factor);
+  const int height = reduced_extent(targets.height, factor);
   reduced.width = width;
   reduced.height = height;
   const std::size_t n = reduced.pixel_count();
@@ -225,13 +236,14 @@ Status Rasterizer::resolve_reduced(int factor, bool with_normals, GBuffer& reduc
   reduced.material.clear();
   reduced.fragments.clear();
 
-  std::vector<int> columns(static_cast<std::size_t>(width) + 1);
+  columns.resize(static_cast<std::size_t>(width) + 1);
   ReducedOutputs out;
   out.factor = factor;
   out.width = width;
+  out.height = height;
   out.aligned_columns = true;
   for (int x = 0; x <= width; ++x) {
-    columns[x] = reduced_block_begin(x, t.width, width);
+    columns[x] = reduced_block_begin(x, targets.width, width);
     out.aligned_columns = out.aligned_columns && columns[x] == factor * x;
   }
   out.columns = columns.data();
@@ -241,13 +253,28 @@ Status Rasterizer::resolve_reduced(int factor, bool with_normals, GBuffer& reduc
     out.normal_y = reduced.normal_y.data();
     out.normal_z = reduced.normal_z.data();
   }
+  return out;
+}
+
+void Rasterizer::Impl::reduce_after_tiles(const ReducedOutputs& out) {
+  const int full_height = targets.height;
   // One index per reduced row: the split never depends on the thread count.
-  im.context.pool().parallel_for(static_cast<std::size_t>(height), [&](std::size_t row, int) {
+  context.pool().parallel_for(static_cast<std::size_t>(out.height), [&](std::size_t row, int) {
     const int y = static_cast<int>(row);
-    im.kernels.resolve_reduced_row(t, im.attributes, out, y,
-                                   reduced_block_begin(y, t.height, height),
-                                   reduced_block_begin(y + 1, t.height, height));
+    kernels.resolve_reduced_row(targets, attributes, out, y,
+                                reduced_block_begin(y, full_height, out.height),
+                                reduced_block_begin(y + 1, full_height, out.height));
   });
+}
+
+Status Rasterizer::resolve_reduced(int factor, bool with_normals, GBuffer& reduced) {
+  if (Status s = check_reduced_factor("resolve_reduced", factor); !s) return s;
+  Impl& im = *impl_;
+  if (im.targets.width < 1 || im.targets.height < 1) {
+    return Status::error("resolve_reduced: no frame has been rendered");
+  }
+  std::vector<int> columns;
+  im.reduce_after_tiles(im.prepare_reduced(factor, with_normals, reduced, columns));
   return {};
 }
 
@@ -255,13 +282,19 @@ Rasterizer::Rasterizer(Context& context) : impl_(std::make_unique<Impl>(context)
 Rasterizer::~Rasterizer() = default;
 
 Status Rasterizer::render(const Scene& scene, const Camera& camera, int width, int height,
-                          const GBufferChannels& channels, GBuffer& out, RasterStats& stats) {
+                          const GBufferChannels& channels, GBuffer& out, RasterStats& stats,
+                          GBuffer* reduced) {
   if (width < 1 || height < 1 || width > kMaxImageSide || height > kMaxImageSide) {
     return Status::error("--size: " + std::to_string(width) + "x" + std::to_string(height) +
                          " is not within 1x1 .. " + std::to_string(kMaxImageSide) + "x" +
                          std::to_string(kMaxImageSide));
   }
   if (Status s = camera.validate(); !s) return s;
+  if (channels.reduced_factor != 1) {
+    if (Status s = check_reduced_factor("render", channels.reduced_factor); !s) return s;
+    if (reduced == nullptr)
+      return Status::error("render: GBufferChannels::reduced_factor needs a reduced G-buffer");
+  }
   if (scene.materials.size() > kNoMaterial)
     return Status::error("scene: more than 65535 materials");
   Impl& im = *impl_;
@@ -349,7 +382,17 @@ Status Rasterizer::render(const Scene& scene, const Camera& camera, int width, i
   stats.bin_ms = elapsed_ms(start);
 
   start = std::chrono::steady_clock::now();
-  const ResolveOutputs outputs = im.prepare_outputs(channels, out);
+  ResolveOutputs outputs = im.prepare_outputs(channels, out);
+  const int factor = channels.reduced_factor;
+  ReducedOutputs reduced_outputs;
+  // Inside the tile tasks when every block lies in one tile; after them otherwise.
+  const bool reduce_in_tiles =
+      (factor == 2 || factor == 4) && width % factor == 0 && height % factor == 0;
+  if (factor > 1) {
+    reduced_outputs =
+        im.prepare_reduced(factor, channels.reduced_normals, *reduced, im.reduced_columns);
+    if (reduce_in_tiles) outputs.reduced = &reduced_outputs;
+  }
   stats.resolve_ms = elapsed_ms(start);
 
   start = std::chrono::steady_clock::now();
@@ -363,6 +406,7 @@ Status Rasterizer::render(const Scene& scene, const Camera& camera, int width, i
         outputs);
     if (channels.fragments) im.resolve_fragments(tx, ty, out.fragments.data());
   });
+  if (factor > 1 && !reduce_in_tiles) im.reduce_after_tiles(reduced_outputs);
   stats.raster_ms = elapsed_ms(start);
   return {};
 }

@@ -405,6 +405,9 @@ inline void resolve_tile(const TileView* view, const RasterTargets& targets,
 
 // ---- tile stage ---------------------------------------------------------------------------
 
+inline void reduce_tile(const TileView* view, const FlatAttributes& attributes,
+                        const ReducedOutputs& out, int tx, int ty);  // below
+
 inline constexpr std::uint32_t kPrefetchAhead = 4;  // bin entries; 2.3% off the tile stage
 
 template <bool kCountFragments>
@@ -420,6 +423,7 @@ inline void raster_tile(const std::vector<Chunk>& chunks, int tx, int ty, Raster
   targets.tile_written[tile] = any_triangle ? 1 : 0;
   if (!any_triangle) {  // empty tiles cost nothing but writing their background
     resolve_tile(nullptr, targets, attributes, tx, ty, out);
+    if (out.reduced != nullptr) reduce_tile(nullptr, attributes, *out.reduced, tx, ty);
     return;
   }
 
@@ -483,6 +487,7 @@ inline void raster_tile(const std::vector<Chunk>& chunks, int tx, int ty, Raster
   }
   // Resolved while the tile is still in cache.
   resolve_tile(&view, targets, attributes, tx, ty, out);
+  if (out.reduced != nullptr) reduce_tile(&view, attributes, *out.reduced, tx, ty);
   if constexpr (!kCountFragments) {
     // The visibility buffer stays for Rasterizer::resolve_reduced. Streaming stores: the lines
     // go to memory without being read first.
@@ -501,27 +506,50 @@ inline void raster_tile(const std::vector<Chunk>& chunks, int tx, int ty, Raster
 
 // ---- reduced resolve ----------------------------------------------------------------------
 
-// Linear depth of one visibility-buffer pixel exactly as resolve_tile computes it (0 for
-// background, including every pixel of a tile nothing was drawn into).
-inline float visible_depth(const RasterTargets& targets, int x, int y, std::uint32_t& id) {
-  const std::size_t tile = static_cast<std::size_t>(y / kTileSize) * targets.tiles_x +
-                           static_cast<std::size_t>(x / kTileSize);
-  id = kBackgroundId;
-  if (targets.tile_written[tile] == 0) return 0.0f;
-  const std::size_t i = static_cast<std::size_t>(y) * targets.stride + static_cast<std::size_t>(x);
-  id = targets.ids[i];
-  return id == kBackgroundId ? 0.0f : 1.0f / targets.inv_w[i];
-}
+// Where the reduced resolve reads full row fy from column fx on: the frame's visibility buffer
+// after the tile stage (background where a tile was never drawn into) ...
+struct VisibilityRows {
+  const RasterTargets& targets;
+  // False when the row segment lies in an untouched tile (all background).
+  bool operator()(int fx, int fy, const float*& inv_w, const std::uint32_t*& ids) const {
+    const std::size_t tile = static_cast<std::size_t>(fy / kTileSize) * targets.tiles_x +
+                             static_cast<std::size_t>(fx / kTileSize);
+    if (targets.tile_written[tile] == 0) return false;
+    const std::size_t at =
+        static_cast<std::size_t>(fy) * targets.stride + static_cast<std::size_t>(fx);
+    inv_w = targets.inv_w.data() + at;
+    ids = targets.ids.data() + at;
+    return true;
+  }
+};
 
-// One reduced pixel, any block shape: the first nearest foreground pixel in scan order.
-inline void reduced_pixel(const RasterTargets& targets, const FlatAttributes& attributes,
+// ... or the tile just rasterized, inside the tile task.
+struct TileRows {
+  const TileView& view;
+  bool operator()(int fx, int fy, const float*& inv_w, const std::uint32_t*& ids) const {
+    const std::size_t at = view.at(fx, fy);
+    inv_w = view.inv_w + at;
+    ids = view.ids + at;
+    return true;
+  }
+};
+
+// One reduced pixel, any block shape: the first nearest foreground pixel in scan order, with
+// linear depth computed exactly as resolve_tile does.
+template <class Rows>
+inline void reduced_pixel(const Rows& rows, const FlatAttributes& attributes,
                           const ReducedOutputs& out, int x, int y_begin, int y_end, std::size_t o) {
   float nearest = __builtin_inff();
   std::uint32_t chosen = kBackgroundId;
+  const int fx_begin = out.columns[x], fx_end = out.columns[x + 1];
   for (int fy = y_begin; fy < y_end; ++fy) {
-    for (int fx = out.columns[x]; fx < out.columns[x + 1]; ++fx) {
-      std::uint32_t id;
-      const float z = visible_depth(targets, fx, fy, id);
+    // A block never straddles a tile column border when it matters: each pixel is looked up.
+    for (int fx = fx_begin; fx < fx_end; ++fx) {
+      const float* inv_w = nullptr;
+      const std::uint32_t* ids = nullptr;
+      if (!rows(fx, fy, inv_w, ids)) continue;
+      const std::uint32_t id = *ids;
+      const float z = id == kBackgroundId ? 0.0f : 1.0f / *inv_w;
       if (z > 0.0f && z < nearest) {
         nearest = z;
         chosen = id;
@@ -542,8 +570,8 @@ inline void reduced_pixel(const RasterTargets& targets, const FlatAttributes& at
 
 // kLanes reduced pixels from x0 of an aligned row. kFactor · kLanes divides the tile size, so
 // the group's pixels of one full row lie in one tile.
-template <int kFactor>
-inline void reduced_group(const RasterTargets& targets, const FlatAttributes& attributes,
+template <int kFactor, class Rows>
+inline void reduced_group(const Rows& rows, const FlatAttributes& attributes,
                           const ReducedOutputs& out, int x0, int y_begin, int y_end,
                           std::size_t o) {
   static_assert(kFactor == 2 || kFactor == 4);
@@ -554,16 +582,15 @@ inline void reduced_group(const RasterTargets& targets, const FlatAttributes& at
   vfloat nearest = infinity;
   vint chosen = background;
   for (int fy = y_begin; fy < y_end; ++fy) {
-    const std::size_t tile = static_cast<std::size_t>(fy / kTileSize) * targets.tiles_x +
-                             static_cast<std::size_t>(fx0 / kTileSize);
-    if (targets.tile_written[tile] == 0) continue;  // all background: nothing to take
-    const std::size_t first = static_cast<std::size_t>(fy) * targets.stride + fx0;
-    vfloat depth[kFactor], id[kFactor];  // in memory order, then by position in the block
+    const float* inv_w = nullptr;
+    const std::uint32_t* row_ids = nullptr;
+    if (!rows(fx0, fy, inv_w, row_ids)) continue;  // all background: nothing to take
+    vfloat depth[kFactor], id[kFactor];            // in memory order, then by position in the block
     for (int v = 0; v < kFactor; ++v) {
-      const std::size_t at = first + static_cast<std::size_t>(v * kLanes);
-      const vint ids = load_i(reinterpret_cast<const std::int32_t*>(targets.ids.data() + at));
+      const std::size_t at = static_cast<std::size_t>(v) * kLanes;
+      const vint ids = load_i(reinterpret_cast<const std::int32_t*>(row_ids + at));
       const vmask drawn = !(ids == background);
-      depth[v] = select(drawn, one / load(targets.inv_w.data() + at), zero);
+      depth[v] = select(drawn, one / load(inv_w + at), zero);
       id[v] = bitcast_f(ids);
     }
     vfloat pixel[kFactor], pixel_id[kFactor];  // [k]: the block's k-th pixel in this row
@@ -598,17 +625,49 @@ inline void reduced_group(const RasterTargets& targets, const FlatAttributes& at
   }
 }
 
+// Reduced pixels [x_begin, x_end) of reduced row y, whose blocks span full rows
+// [y_begin, y_end): whole groups where the columns are aligned, then pixel by pixel.
+template <class Rows>
+inline void reduced_span(const Rows& rows, const FlatAttributes& attributes,
+                         const ReducedOutputs& out, int y, int x_begin, int x_end, int y_begin,
+                         int y_end) {
+  const std::size_t row = static_cast<std::size_t>(y) * static_cast<std::size_t>(out.width);
+  int x = x_begin;
+  if (out.aligned_columns && out.factor == 2) {
+    for (; x + kLanes <= x_end; x += kLanes)
+      reduced_group<2>(rows, attributes, out, x, y_begin, y_end, row + x);
+  } else if (out.aligned_columns && out.factor == 4) {
+    for (; x + kLanes <= x_end; x += kLanes)
+      reduced_group<4>(rows, attributes, out, x, y_begin, y_end, row + x);
+  }
+  for (; x < x_end; ++x)
+    reduced_pixel(rows, attributes, out, x, y_begin, y_end, row + static_cast<std::size_t>(x));
+}
+
 inline void resolve_reduced_row(const RasterTargets& targets, const FlatAttributes& attributes,
                                 const ReducedOutputs& out, int y, int y_begin, int y_end) {
-  const std::size_t row = static_cast<std::size_t>(y) * static_cast<std::size_t>(out.width);
-  int x = 0;
-  if (out.aligned_columns && out.factor == 2) {
-    for (; x + kLanes <= out.width; x += kLanes)
-      reduced_group<2>(targets, attributes, out, x, y_begin, y_end, row + x);
-  } else if (out.aligned_columns && out.factor == 4) {
-    for (; x + kLanes <= out.width; x += kLanes)
-      reduced_group<4>(targets, attributes, out, x, y_begin, y_end, row + x);
+  reduced_span(VisibilityRows{targets}, attributes, out, y, 0, out.width, y_begin, y_end);
+}
+
+// The reduced pixels of tile (tx, ty) when the reduction is fused into the tile task: the
+// factor divides the tile and both image sides, so every block lies inside one tile. `view` is
+// null for a tile nothing was drawn into.
+inline void reduce_tile(const TileView* view, const FlatAttributes& attributes,
+                        const ReducedOutputs& out, int tx, int ty) {
+  const int f = out.factor, per_tile = kTileSize / f;
+  const int x_begin = tx * per_tile, y_begin = ty * per_tile;
+  const int x_end = x_begin + per_tile < out.width ? x_begin + per_tile : out.width;
+  const int y_end = y_begin + per_tile < out.height ? y_begin + per_tile : out.height;
+  for (int y = y_begin; y < y_end; ++y) {
+    if (view == nullptr) {
+      const std::size_t row = static_cast<std::size_t>(y) * static_cast<std::size_t>(out.width);
+      for (int x = x_begin; x < x_end; ++x) {
+        out.depth[row + x] = 0.0f;
+        if (out.normal_x != nullptr)
+          out.normal_x[row + x] = out.normal_y[row + x] = out.normal_z[row + x] = 0.0f;
+      }
+      continue;
+    }
+    reduced_span(TileRows{*view}, attributes, out, y, x_begin, x_end, f * y, f * y + f);
   }
-  for (; x < out.width; ++x)
-    reduced_pixel(targets, attributes, out, x, y_begin, y_end, row + static_cast<std::size_t>(x));
 }

@@ -68,13 +68,15 @@ struct FrameSettings {
 };
 
 struct FrameTimings {
-  double raster_ms = 0.0;  // transform + bin + raster + resolve
-  // With a reduced AoResolution ao_ms includes the downsample and the upsample (both also given
-  // on their own below) and blur_ms is the blur of the reduced buffer.
+  // transform + bin + raster + resolve; with a reduced AoResolution also the reduced G-buffer,
+  // which the rasterizer builds from its visibility buffer (inside the tile tasks when the factor
+  // divides both image sides).
+  double raster_ms = 0.0;
+  // With a reduced AoResolution ao_ms includes the upsample (also given on its own below) and
+  // blur_ms is the blur of the reduced buffer.
   double ao_ms = 0.0;
   double blur_ms = 0.0;
-  double ao_downsample_ms = 0.0;  // reduced AoResolution only (part of ao_ms)
-  double ao_upsample_ms = 0.0;    // reduced AoResolution only (part of ao_ms)
+  double ao_upsample_ms = 0.0;  // reduced AoResolution only (part of ao_ms)
   double shade_ms = 0.0;
   double frame_ms = 0.0;  // everything from the loaded scene to finished buffers
   RasterStats raster;

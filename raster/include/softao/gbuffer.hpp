@@ -21,6 +21,10 @@ struct GBufferChannels {
   // (overdraw; the watertightness tests count exactly-once coverage with it). Runs a separate
   // kernel variant, so it costs nothing when off.
   bool fragments = false;
+  // > 1: Rasterizer::render also fills its `reduced` G-buffer (see reduced_block_begin below),
+  // with face normals when reduced_normals. In [1, 8].
+  int reduced_factor = 1;
+  bool reduced_normals = false;
 };
 
 struct GBuffer {

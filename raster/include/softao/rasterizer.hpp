@@ -32,7 +32,7 @@ struct RasterStats {
   std::uint64_t triangles_dropped = 0;     // degenerate or non-finite
   std::uint64_t triangles_culled = 0;      // back-facing or outside the view
   double transform_ms = 0.0;
-  double bin_ms = 0.0;     // setup + clipping + binning
+  double bin_ms = 0.0;      // setup + clipping + binning
   double raster_ms = 0.0;   // tile rasterization, each tile's resolve included
   double resolve_ms = 0.0;  // sizing the G-buffer planes the tiles resolve into
   double total_ms() const { return transform_ms + bin_ms + raster_ms + resolve_ms; }
@@ -49,8 +49,11 @@ class Rasterizer {
 
   // Renders `scene` from `camera` into `out` (resized as needed; buffers are reused between
   // frames). Fails for a bad size or camera, naming it.
+  // With channels.reduced_factor > 1 it also fills `reduced` as resolve_reduced would (inside the
+  // tile tasks, while each tile is in cache, when the factor is 2 or 4 and divides both sides).
   Status render(const Scene& scene, const Camera& camera, int width, int height,
-                const GBufferChannels& channels, GBuffer& out, RasterStats& stats);
+                const GBufferChannels& channels, GBuffer& out, RasterStats& stats,
+                GBuffer* reduced = nullptr);
 
   // The reduced G-buffer (see gbuffer.hpp) of the frame last rendered, taken straight from the
   // visibility buffer: per factor × factor block the nearest foreground pixel's depth and, with
