@@ -64,32 +64,40 @@ inline void add_sample(Blend& b, vfloat sample_depth, vfloat sample_ao, vfloat d
   b.ao_sum = b.ao_sum + weight * sample_ao;
 }
 
-// The rare fallback, per lane and in scalar code (the same on every path): the value of the
-// reduced sample nearest in depth to z among the 4x4 around the pixel (the four bilinear ones
-// and a ring of one more), so a pixel just outside a silhouette whose four samples all lie on the
-// nearer object still finds its own surface one reduced pixel farther out.
-float nearest_in_depth(const KernelParams& p, int x, int top_row, float z) {
-  const int last_column = p.reduced_width - 1, last_row = p.reduced_height - 1;
-  const int x_begin = p.column_left[x] > 0 ? p.column_left[x] - 1 : 0;
-  const int x_end = p.column_right[x] < last_column ? p.column_right[x] + 1 : last_column;
-  const int y_begin = top_row > 0 ? top_row - 1 : 0;
-  const int y_end = top_row + 2 < last_row ? top_row + 2 : last_row;
-  float best_distance = __builtin_inff();
-  float best_ao = 1.0f;  // no foreground sample at all: open
-  for (int ry = y_begin; ry <= y_end; ++ry) {
-    const std::size_t row =
-        static_cast<std::size_t>(ry) * static_cast<std::size_t>(p.reduced_width);
-    for (int rx = x_begin; rx <= x_end; ++rx) {
-      const float d = p.reduced_depth[row + static_cast<std::size_t>(rx)];
-      const float distance = std::fabs(d - z);
-      // Strict <: the first in scan order wins ties.
-      if (d > 0.0f && distance < best_distance) {
-        best_distance = distance;
-        best_ao = p.reduced_ao[row + static_cast<std::size_t>(rx)];
-      }
+// The fallback where a pixel's four bilinear weights all vanished: the value of the reduced
+// sample nearest in depth to z among the 4x4 around the pixel (the four bilinear ones and a ring
+// of one more), so a pixel just outside a silhouette whose four samples all lie on the nearer
+// object still finds its own surface one reduced pixel farther out. All `lost` lanes at once
+// (on sponza at half resolution, grazing floors make it common enough that the per-lane scalar
+// loop was a third of the upsample). Candidates go in scan order and a strictly nearer one
+// wins, so ties go to the first; clamping at the image edges only repeats a candidate right
+// after itself, which never changes the choice.
+inline vfloat nearest_in_depth(const KernelParams& p, int x0, int top_row, vfloat z, vmask lost) {
+  const int last_row = p.reduced_height - 1;
+  const vint last_column = splat_i(p.reduced_width - 1), one_i = splat_i(1);
+  const vint left = load_i(p.column_left + x0), right = load_i(p.column_right + x0);
+  const vint column[4] = {max_i(left - one_i, splat_i(0)), left, right,
+                          min_i(right + one_i, last_column)};
+  const int row[4] = {top_row > 0 ? top_row - 1 : 0, top_row,
+                      top_row + 1 < last_row ? top_row + 1 : last_row,
+                      top_row + 2 < last_row ? top_row + 2 : last_row};
+  const vfloat zero = splat(0.0f);
+  vfloat best_distance = splat(__builtin_inff());
+  vint best = splat_i(0);
+  for (int r = 0; r < 4; ++r) {
+    const vint row_start = splat_i(row[r] * p.reduced_width);
+    for (int c = 0; c < 4; ++c) {
+      const vint index = row_start + column[c];
+      const vfloat d = gather(p.reduced_depth, index, lost);
+      const vfloat distance = abs(d - z);
+      const vmask take = lost & (d > zero) & (distance < best_distance);
+      best_distance = select(take, distance, best_distance);
+      best = select(take, index, best);
     }
   }
-  return best_ao;
+  // No foreground sample at all: open.
+  const vmask found = lost & (best_distance < splat(__builtin_inff()));
+  return select(found, gather(p.reduced_ao, best, found), splat(1.0f));
 }
 
 void upsample_row(const KernelParams& p, int y, const ExpandedRow& top, const ExpandedRow& bottom,
@@ -123,14 +131,8 @@ void upsample_row(const KernelParams& p, int y, const ExpandedRow& top, const Ex
       vfloat value = select(blended, average, one);
       // Weights vanished where the four samples lie across a depth jump from the pixel (about
       // f/2 pixels along silhouettes): look one reduced pixel farther for the pixel's surface.
-      if (const int lost = bits(andnot(blended, foreground)); lost != 0) {
-        alignas(64) float values[kLanes];
-        store(values, value);
-        for (int i = 0; i < count; ++i) {
-          if ((lost >> i) & 1) values[i] = nearest_in_depth(p, x0 + i, top.row, lane(depth, i));
-        }
-        value = load(values);
-      }
+      const vmask lost = andnot(blended, foreground);
+      if (any(lost)) value = select(lost, nearest_in_depth(p, x0, top.row, depth, lost), value);
       // Rounding can push a normalised average a hair past 1.
       result = select(foreground, min(max(value, zero), one), one);
     }
