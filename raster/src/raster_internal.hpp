@@ -58,12 +58,12 @@ struct VertexBuffer {
 };
 
 // Everything the tile kernel needs of one (piece of a) triangle.
-struct TriangleSetup {
-  std::int64_t edge_origin[3];  // edge function + fill-rule bias at pixel (0, 0)'s centre
-  std::int32_t step_x[3];       // edge change per pixel in x, in units of kSubpixel
-  std::int32_t step_y[3];       // ... in y
-  double depth_origin;          // 1/w at pixel (0, 0)'s centre (plane equation, extrapolated)
-  double depth_dx, depth_dy;    // 1/w change per pixel
+struct alignas(16) TriangleSetup {  // 16-aligned for the streaming stores of setup.cpp
+  std::int64_t edge_origin[3];      // edge function + fill-rule bias at pixel (0, 0)'s centre
+  std::int32_t step_x[3];           // edge change per pixel in x, in units of kSubpixel
+  std::int32_t step_y[3];           // ... in y
+  double depth_origin;              // 1/w at pixel (0, 0)'s centre (plane equation, extrapolated)
+  double depth_dx, depth_dy;        // 1/w change per pixel
   std::int32_t min_x, min_y, max_x, max_y;  // pixel bounding box, clamped to the image
   // Snapped x extent under 8 pixels: the tile kernel takes the one-span-per-row path.
   bool narrow;
@@ -81,12 +81,13 @@ struct TriangleAttributes {
 // push_back writes the vector headers and counters held here (false sharing made binning on two
 // threads no faster than on one for scenes of many small instances).
 struct alignas(64) Chunk {
-  std::vector<TriangleSetup> setups;
+  std::vector<TriangleSetup> setups;  // [0, setup_count) are this frame's; never shrunk
   std::vector<TriangleAttributes> attributes;
   std::vector<std::uint32_t> bin_start;
   std::vector<std::uint16_t> bin_items;
   std::vector<std::uint32_t> scratch_pairs;  // (tile << 16 | local) before the counting sort
   std::vector<std::uint32_t> scratch_cursor;
+  std::size_t setup_count = 0;
   std::uint64_t rasterized = 0, dropped = 0, culled = 0;
   std::uint32_t first_id = 0;  // global id of setups[0]: ids are dense over the frame
 };

@@ -356,7 +356,7 @@ Status Rasterizer::render(const Scene& scene, const Camera& camera, int width, i
   std::uint64_t ids = 0;
   for (Chunk& c : im.chunks) {
     c.first_id = static_cast<std::uint32_t>(ids);
-    ids += c.setups.size();
+    ids += c.setup_count;
     stats.triangles_rasterized += c.rasterized;
     stats.triangles_dropped += c.dropped;
     stats.triangles_culled += c.culled;

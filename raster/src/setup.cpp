@@ -2,6 +2,10 @@
 // would overflow fixed point), snapping, edge functions, depth plane, and binning into tiles.
 #include "setup.hpp"
 
+#if defined(__SSE2__)
+#include <emmintrin.h>
+#endif
+
 #include <algorithm>
 #include <cmath>
 
@@ -46,6 +50,21 @@ int clip_polygon(const ClipVertex* in, int n, ClipVertex* out, Distance distance
     }
   }
   return m;
+}
+
+// A setup is read only by the tile stage, after every chunk is set up, and a frame's setups
+// (25 MB on sponza) are out of cache by then: non-temporal stores skip reading each line from
+// memory before writing it.
+inline void store_streaming(TriangleSetup* destination, const TriangleSetup& setup) {
+#if defined(__SSE2__)
+  static_assert(sizeof(TriangleSetup) % 16 == 0);
+  const auto* from = reinterpret_cast<const __m128i*>(&setup);
+  auto* to = reinterpret_cast<__m128i*>(destination);
+  for (std::size_t i = 0; i < sizeof(TriangleSetup) / 16; ++i)
+    _mm_stream_si128(to + i, _mm_load_si128(from + i));
+#else
+  *destination = setup;
+#endif
 }
 
 class ChunkBuilder {
@@ -222,7 +241,7 @@ class ChunkBuilder {
     t.depth_dy = (z2 * x1 - z1 * x2) / area;
     t.depth_origin = z0 + t.depth_dx * (0.5 - x0) + t.depth_dy * (0.5 - y0);
 
-    const std::size_t local = chunk_.setups.size();
+    const std::size_t local = chunk_.setup_count;
     bool binned = false;
     const int tx0 = t.min_x / kTileSize, tx1 = t.max_x / kTileSize;
     const int ty0 = t.min_y / kTileSize, ty1 = t.max_y / kTileSize;
@@ -237,7 +256,9 @@ class ChunkBuilder {
       }
     }
     if (!binned) return false;
-    chunk_.setups.push_back(t);
+    if (local == chunk_.setups.size()) chunk_.setups.resize(std::max<std::size_t>(256, 2 * local));
+    store_streaming(&chunk_.setups[local], t);
+    chunk_.setup_count = local + 1;
     chunk_.attributes.push_back(make_attributes(vertex, material));
     ++chunk_.rasterized;
     return true;
@@ -264,7 +285,7 @@ class ChunkBuilder {
 
 void setup_and_bin_chunk(const SetupFrame& frame, std::size_t first, std::size_t count,
                          Chunk& chunk) {
-  chunk.setups.clear();
+  chunk.setup_count = 0;  // the storage stays: see store_streaming
   chunk.attributes.clear();
   chunk.scratch_pairs.clear();
   chunk.rasterized = chunk.dropped = chunk.culled = 0;
@@ -293,6 +314,9 @@ void setup_and_bin_chunk(const SetupFrame& frame, std::size_t first, std::size_t
   for (std::uint32_t pair : chunk.scratch_pairs) {
     chunk.bin_items[cursor[pair >> 16]++] = static_cast<std::uint16_t>(pair & 0xFFFF);
   }
+#if defined(__SSE2__)
+  _mm_sfence();  // the streamed setups are visible before the tile stage reads them
+#endif
 }
 
 }  // namespace softao::raster
