@@ -404,6 +404,14 @@ TEST_CASE("the rasterizer's reduced resolve equals downsampling its full G-buffe
             CHECK(same_bits(frame_reduced.normal_z, expected.normal_z));
           }
         }
+        // Without the visibility buffer there is nothing to reduce after the frame, except
+        // when render() itself needed it (a reduction after the tiles).
+        GBufferChannels no_visibility;
+        no_visibility.visibility = false;
+        REQUIRE(rasterizer.render(scene, camera, w, h, no_visibility, full, stats).ok());
+        CHECK_FALSE(rasterizer.resolve_reduced(2, true, reduced).ok());
+        REQUIRE(rasterizer.render(scene, camera, w, h, channels, full, stats).ok());
+        CHECK(rasterizer.resolve_reduced(2, true, reduced).ok());
         GBufferChannels bad;
         bad.reduced_factor = 2;
         CHECK_FALSE(rasterizer.render(scene, camera, w, h, bad, full, stats).ok());

@@ -120,6 +120,7 @@ Status Renderer::render(const Scene& scene, const FrameSettings& settings, Frame
     channels.reduced_factor = factor;
     channels.reduced_normals = needs_normals(mode);
   }
+  channels.visibility = false;  // nothing here reads it after the frame
   auto start = std::chrono::steady_clock::now();
   if (Status s = rasterizer_.render(scene, settings.camera, settings.width, settings.height,
                                     channels, result.gbuffer, timings.raster, &reduced_gbuffer_);

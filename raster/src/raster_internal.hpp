@@ -135,6 +135,8 @@ struct ResolveOutputs {
   // Non-null: the tile stage also fills this reduced G-buffer (factor 2 or 4 dividing both
   // image sides, so every block lies inside one tile).
   const ReducedOutputs* reduced = nullptr;
+  // Copy each tile to the targets' visibility buffer (GBufferChannels::visibility).
+  bool keep_visibility = true;
 };
 
 // One worker's tile-sized raster scratch (see raster_tile).

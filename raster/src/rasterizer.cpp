@@ -72,6 +72,7 @@ struct Rasterizer::Impl {
   RasterTargets targets;
   std::vector<TileScratch> tile_scratch;  // one per worker
   std::vector<int> reduced_columns;       // block table of the frame's reduced G-buffer
+  bool visibility_kept = false;           // targets.inv_w / ids hold the last frame
   FlatAttributes attributes;
 
   void prepare_instances(const Scene& scene, const Camera& camera);
@@ -273,6 +274,10 @@ Status Rasterizer::resolve_reduced(int factor, bool with_normals, GBuffer& reduc
   if (im.targets.width < 1 || im.targets.height < 1) {
     return Status::error("resolve_reduced: no frame has been rendered");
   }
+  if (!im.visibility_kept) {
+    return Status::error(
+        "resolve_reduced: the last frame was rendered without GBufferChannels::visibility");
+  }
   std::vector<int> columns;
   im.reduce_after_tiles(im.prepare_reduced(factor, with_normals, reduced, columns));
   return {};
@@ -393,6 +398,9 @@ Status Rasterizer::render(const Scene& scene, const Camera& camera, int width, i
         im.prepare_reduced(factor, channels.reduced_normals, *reduced, im.reduced_columns);
     if (reduce_in_tiles) outputs.reduced = &reduced_outputs;
   }
+  // The reduction after the tiles reads the visibility buffer.
+  outputs.keep_visibility = channels.visibility || (factor > 1 && !reduce_in_tiles);
+  im.visibility_kept = outputs.keep_visibility || channels.fragments;
   stats.resolve_ms = elapsed_ms(start);
 
   start = std::chrono::steady_clock::now();

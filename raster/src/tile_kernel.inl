@@ -488,7 +488,7 @@ inline void raster_tile(const std::vector<Chunk>& chunks, int tx, int ty, Raster
   // Resolved while the tile is still in cache.
   resolve_tile(&view, targets, attributes, tx, ty, out);
   if (out.reduced != nullptr) reduce_tile(&view, attributes, *out.reduced, tx, ty);
-  if constexpr (!kCountFragments) {
+  if (!kCountFragments && out.keep_visibility) {
     // The visibility buffer stays for Rasterizer::resolve_reduced. Streaming stores: the lines
     // go to memory without being read first.
     for (int y = 0; y < kTileSize; ++y) {

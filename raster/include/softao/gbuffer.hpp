@@ -25,6 +25,9 @@ struct GBufferChannels {
   // with face normals when reduced_normals. In [1, 8].
   int reduced_factor = 1;
   bool reduced_normals = false;
+  // Keep the frame's visibility buffer (per pixel 1/w and triangle id, 8 bytes) for
+  // Rasterizer::resolve_reduced after render(). Off saves writing it (16 MB at 1080p).
+  bool visibility = true;
 };
 
 struct GBuffer {
