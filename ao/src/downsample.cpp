@@ -32,31 +32,12 @@ Status downsample_gbuffer(Context& context, const GBuffer& full, int factor, boo
     return st;
   }
   if (Status st = ao_detail::check_gbuffer(kPass, full, with_normals); !st) return st;
-  const int width = reduced_extent(full.width, factor);
-  const int height = reduced_extent(full.height, factor);
-  reduced.width = width;
-  reduced.height = height;
-  const std::size_t count = reduced.pixel_count();
-  reduced.depth.resize(count);
-  if (with_normals) {
-    reduced.normal_x.resize(count);
-    reduced.normal_y.resize(count);
-    reduced.normal_z.resize(count);
-  } else {
-    reduced.normal_x.clear();
-    reduced.normal_y.clear();
-    reduced.normal_z.clear();
-  }
-  reduced.material.clear();
-  reduced.fragments.clear();
-  if (count == 0) return Status();
+  resize_reduced_gbuffer(full.width, full.height, factor, with_normals, reduced);
+  const int width = reduced.width, height = reduced.height;
+  if (reduced.pixel_count() == 0) return Status();
 
-  std::vector<int> columns(static_cast<std::size_t>(width) + 1);
-  bool aligned = true;
-  for (int x = 0; x <= width; ++x) {
-    columns[x] = reduced_block_begin(x, full.width, width);
-    aligned = aligned && columns[x] == factor * x;
-  }
+  std::vector<int> columns;
+  const bool aligned = reduced_block_table(full.width, width, factor, columns);
   downsample_detail::KernelParams params;
   params.depth = full.depth.data();
   params.out_depth = reduced.depth.data();

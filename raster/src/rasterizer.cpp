@@ -219,34 +219,12 @@ Status check_reduced_factor(const char* who, int factor) {
 // block table it points to).
 ReducedOutputs Rasterizer::Impl::prepare_reduced(int factor, bool with_normals, GBuffer& reduced,
                                                  std::vector<int>& columns) const {
-  const int width = reduced_extent(targets.width, factor);
-  const int height = reduced_extent(targets.height, factor);
-  reduced.width = width;
-  reduced.height = height;
-  const std::size_t n = reduced.pixel_count();
-  reduced.depth.resize(n);
-  if (with_normals) {
-    reduced.normal_x.resize(n);
-    reduced.normal_y.resize(n);
-    reduced.normal_z.resize(n);
-  } else {
-    reduced.normal_x.clear();
-    reduced.normal_y.clear();
-    reduced.normal_z.clear();
-  }
-  reduced.material.clear();
-  reduced.fragments.clear();
-
-  columns.resize(static_cast<std::size_t>(width) + 1);
+  resize_reduced_gbuffer(targets.width, targets.height, factor, with_normals, reduced);
   ReducedOutputs out;
   out.factor = factor;
-  out.width = width;
-  out.height = height;
-  out.aligned_columns = true;
-  for (int x = 0; x <= width; ++x) {
-    columns[x] = reduced_block_begin(x, targets.width, width);
-    out.aligned_columns = out.aligned_columns && columns[x] == factor * x;
-  }
+  out.width = reduced.width;
+  out.height = reduced.height;
+  out.aligned_columns = reduced_block_table(targets.width, reduced.width, factor, columns);
   out.columns = columns.data();
   out.depth = reduced.depth.data();
   if (with_normals) {

@@ -75,4 +75,13 @@ int reduced_extent(int extent, int factor);
 // the block of `index` is [reduced_block_begin(index), reduced_block_begin(index + 1)).
 int reduced_block_begin(int index, int full_extent, int reduced_extent);
 
+// The block begins of every reduced column (or row): begins[i] = reduced_block_begin(i, ...) for
+// i in [0, reduced_extent]. Returns true when they are aligned (begins[i] == factor * i, i.e.
+// the factor divides the full extent).
+bool reduced_block_table(int full_extent, int reduced_extent, int factor, std::vector<int>& begins);
+
+// Sizes `reduced` for the reduction of a width × height image by `factor`: depth, and the three
+// normal planes when `with_normals` (cleared otherwise); no materials or fragments.
+void resize_reduced_gbuffer(int width, int height, int factor, bool with_normals, GBuffer& reduced);
+
 }  // namespace softao
