@@ -31,23 +31,31 @@ bool reduced_block_table(int full_extent, int reduced_extent, int factor,
   return aligned;
 }
 
+void resize_gbuffer(int width, int height, const GBufferChannels& channels, GBuffer& g) {
+  g.width = width;
+  g.height = height;
+  const std::size_t n = g.pixel_count();
+  g.depth.resize(n);
+  // A plane that is not asked for is emptied, so has_normals() and friends tell the truth.
+  const auto size = [n](bool wanted, auto& plane) {
+    if (wanted) {
+      plane.resize(n);
+    } else {
+      plane.clear();
+    }
+  };
+  size(channels.normals, g.normal_x);
+  size(channels.normals, g.normal_y);
+  size(channels.normals, g.normal_z);
+  size(channels.materials, g.material);
+  size(channels.fragments, g.fragments);
+}
+
 void resize_reduced_gbuffer(int width, int height, int factor, bool with_normals,
                             GBuffer& reduced) {
-  reduced.width = reduced_extent(width, factor);
-  reduced.height = reduced_extent(height, factor);
-  const std::size_t n = reduced.pixel_count();
-  reduced.depth.resize(n);
-  if (with_normals) {
-    reduced.normal_x.resize(n);
-    reduced.normal_y.resize(n);
-    reduced.normal_z.resize(n);
-  } else {
-    reduced.normal_x.clear();
-    reduced.normal_y.clear();
-    reduced.normal_z.clear();
-  }
-  reduced.material.clear();
-  reduced.fragments.clear();
+  GBufferChannels channels;
+  channels.normals = with_normals;
+  resize_gbuffer(reduced_extent(width, factor), reduced_extent(height, factor), channels, reduced);
 }
 
 }  // namespace softao

@@ -153,30 +153,7 @@ void Rasterizer::Impl::transform(const ScreenMapping& mapping) {
 
 // Sizes the requested G-buffer planes (the tile stage fills them) and drops the others.
 ResolveOutputs Rasterizer::Impl::prepare_outputs(const GBufferChannels& channels, GBuffer& out) {
-  const int w = targets.width, h = targets.height;
-  const std::size_t n = static_cast<std::size_t>(w) * h;
-  out.width = w;
-  out.height = h;
-  out.depth.resize(n);
-  if (channels.normals) {
-    out.normal_x.resize(n);
-    out.normal_y.resize(n);
-    out.normal_z.resize(n);
-  } else {
-    out.normal_x.clear();
-    out.normal_y.clear();
-    out.normal_z.clear();
-  }
-  if (channels.materials) {
-    out.material.resize(n);
-  } else {
-    out.material.clear();
-  }
-  if (channels.fragments) {
-    out.fragments.resize(n);
-  } else {
-    out.fragments.clear();
-  }
+  resize_gbuffer(targets.width, targets.height, channels, out);
   ResolveOutputs dst;
   dst.depth = out.depth.data();
   if (channels.normals) {

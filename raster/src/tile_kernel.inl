@@ -403,107 +403,6 @@ inline void resolve_tile(const TileView* view, const RasterTargets& targets,
   }
 }
 
-// ---- tile stage ---------------------------------------------------------------------------
-
-inline void reduce_tile(const TileView* view, const FlatAttributes& attributes,
-                        const ReducedOutputs& out, int tx, int ty);  // below
-
-inline constexpr std::uint32_t kPrefetchAhead = 4;  // bin entries; 2.3% off the tile stage
-
-template <bool kCountFragments>
-inline void raster_tile(const std::vector<Chunk>& chunks, int tx, int ty, RasterTargets& targets,
-                        TileScratch& scratch, const FlatAttributes& attributes,
-                        const ResolveOutputs& out) {
-  const int tile = ty * targets.tiles_x + tx;
-  const int tile_x0 = tx * kTileSize, tile_y0 = ty * kTileSize;
-  bool any_triangle = false;
-  for (const Chunk& chunk : chunks) {
-    if (chunk.bin_start[tile + 1] != chunk.bin_start[tile]) any_triangle = true;
-  }
-  targets.tile_written[tile] = any_triangle ? 1 : 0;
-  if (!any_triangle) {  // empty tiles cost nothing but writing their background
-    resolve_tile(nullptr, targets, attributes, tx, ty, out);
-    if (out.reduced != nullptr) reduce_tile(nullptr, attributes, *out.reduced, tx, ty);
-    return;
-  }
-
-  const std::size_t first = static_cast<std::size_t>(tile_y0) * targets.stride + tile_x0;
-  TileView view;
-  view.x0 = tile_x0;
-  view.y0 = tile_y0;
-  if constexpr (kCountFragments) {
-    view.inv_w = targets.inv_w.data() + first;
-    view.ids = targets.ids.data() + first;
-    view.fragments = targets.fragments.data() + first;
-    view.stride = targets.stride;
-  } else {
-    // The frame's buffers are 16 MB at 1080p and out of cache by the time a tile starts, so
-    // clearing them in place read every line first; the scratch stays in L1/L2.
-    view.inv_w = scratch.inv_w;
-    view.ids = scratch.ids;
-    view.stride = kTileSize;
-  }
-  const float clear_depth = targets.clear_inv_w;
-  for (int y = 0; y < kTileSize; ++y) {
-    const std::size_t row = static_cast<std::size_t>(y) * view.stride;
-    for (int x = 0; x < kTileSize; ++x) {
-      view.inv_w[row + x] = clear_depth;
-      view.ids[row + x] = kBackgroundId;
-      if constexpr (kCountFragments) view.fragments[row + x] = 0;
-    }
-  }
-  TileHiZ hiz;
-  hiz_clear(hiz, tile_x0, tile_y0, clear_depth);
-  for (const Chunk& chunk : chunks) {
-    const std::uint32_t end = chunk.bin_start[tile + 1];
-    for (std::uint32_t k = chunk.bin_start[tile]; k < end; ++k) {
-      // A bin's setups are scattered over its chunk (96 bytes each, 25 MB on sponza), and the
-      // first load of one was the kernel's hottest instruction: fetch four pieces ahead.
-      if (k + kPrefetchAhead < end) {
-        const auto* ahead =
-            reinterpret_cast<const char*>(&chunk.setups[chunk.bin_items[k + kPrefetchAhead]]);
-        __builtin_prefetch(ahead);
-        __builtin_prefetch(ahead + 64);
-      }
-      const std::uint16_t local = chunk.bin_items[k];
-      const TriangleSetup& t = chunk.setups[local];
-      const int x0 = t.min_x > tile_x0 ? t.min_x : tile_x0;
-      const int y0 = t.min_y > tile_y0 ? t.min_y : tile_y0;
-      const int x1 = t.max_x < tile_x0 + kTileSize - 1 ? t.max_x : tile_x0 + kTileSize - 1;
-      const int y1 = t.max_y < tile_y0 + kTileSize - 1 ? t.max_y : tile_y0 + kTileSize - 1;
-      const std::uint32_t id = chunk.first_id + local;
-      // Fragment counts include hidden pixels, so only the plain kernel uses the hierarchical Z.
-      if constexpr (!kCountFragments) {
-        if (hiz_occluded(hiz, view, t, x0, y0, x1, y1)) continue;
-      }
-      if (t.narrow) {
-        // At most 8 pixels wide: one 8-lane span per row, kept inside this tile.
-        const int span_x = x0 < tile_x0 + kTileSize - kLanes ? x0 : tile_x0 + kTileSize - kLanes;
-        raster_span_rows<kCountFragments>(t, span_x, x0, x1, y0, y1, id, view, hiz);
-        continue;
-      }
-      raster_blocks<kCountFragments>(t, x0, x1, y0, y1, id, view, hiz);
-    }
-  }
-  // Resolved while the tile is still in cache.
-  resolve_tile(&view, targets, attributes, tx, ty, out);
-  if (out.reduced != nullptr) reduce_tile(&view, attributes, *out.reduced, tx, ty);
-  if (!kCountFragments && out.keep_visibility) {
-    // The visibility buffer stays for Rasterizer::resolve_reduced. Streaming stores: the lines
-    // go to memory without being read first.
-    for (int y = 0; y < kTileSize; ++y) {
-      const std::size_t src = static_cast<std::size_t>(y) * kTileSize;
-      const std::size_t dst = first + static_cast<std::size_t>(y) * targets.stride;
-      for (int x = 0; x < kTileSize; x += kLanes) {
-        stream(targets.inv_w.data() + dst + x, load(scratch.inv_w + src + x));
-        stream(reinterpret_cast<float*>(targets.ids.data() + dst + x),
-               load(reinterpret_cast<const float*>(scratch.ids + src + x)));
-      }
-    }
-    stream_fence();
-  }
-}
-
 // ---- reduced resolve ----------------------------------------------------------------------
 
 // Where the reduced resolve reads full row fy from column fx on: the frame's visibility buffer
@@ -543,7 +442,7 @@ inline void reduced_pixel(const Rows& rows, const FlatAttributes& attributes,
   std::uint32_t chosen = kBackgroundId;
   const int fx_begin = out.columns[x], fx_end = out.columns[x + 1];
   for (int fy = y_begin; fy < y_end; ++fy) {
-    // A block never straddles a tile column border when it matters: each pixel is looked up.
+    // Pixel by pixel: after the tiles, an unaligned block may straddle a tile border.
     for (int fx = fx_begin; fx < fx_end; ++fx) {
       const float* inv_w = nullptr;
       const std::uint32_t* ids = nullptr;
@@ -669,5 +568,103 @@ inline void reduce_tile(const TileView* view, const FlatAttributes& attributes,
       continue;
     }
     reduced_span(TileRows{*view}, attributes, out, y, x_begin, x_end, f * y, f * y + f);
+  }
+}
+
+// ---- tile stage ---------------------------------------------------------------------------
+
+inline constexpr std::uint32_t kPrefetchAhead = 4;  // bin entries; 2.3% off the tile stage
+
+template <bool kCountFragments>
+inline void raster_tile(const std::vector<Chunk>& chunks, int tx, int ty, RasterTargets& targets,
+                        TileScratch& scratch, const FlatAttributes& attributes,
+                        const ResolveOutputs& out) {
+  const int tile = ty * targets.tiles_x + tx;
+  const int tile_x0 = tx * kTileSize, tile_y0 = ty * kTileSize;
+  bool any_triangle = false;
+  for (const Chunk& chunk : chunks) {
+    if (chunk.bin_start[tile + 1] != chunk.bin_start[tile]) any_triangle = true;
+  }
+  targets.tile_written[tile] = any_triangle ? 1 : 0;
+  if (!any_triangle) {  // empty tiles cost nothing but writing their background
+    resolve_tile(nullptr, targets, attributes, tx, ty, out);
+    if (out.reduced != nullptr) reduce_tile(nullptr, attributes, *out.reduced, tx, ty);
+    return;
+  }
+
+  const std::size_t first = static_cast<std::size_t>(tile_y0) * targets.stride + tile_x0;
+  TileView view;
+  view.x0 = tile_x0;
+  view.y0 = tile_y0;
+  if constexpr (kCountFragments) {
+    view.inv_w = targets.inv_w.data() + first;
+    view.ids = targets.ids.data() + first;
+    view.fragments = targets.fragments.data() + first;
+    view.stride = targets.stride;
+  } else {
+    // The frame's buffers are 16 MB at 1080p and out of cache by the time a tile starts, so
+    // clearing them in place read every line first; the scratch stays in L1/L2.
+    view.inv_w = scratch.inv_w;
+    view.ids = scratch.ids;
+    view.stride = kTileSize;
+  }
+  const float clear_depth = targets.clear_inv_w;
+  for (int y = 0; y < kTileSize; ++y) {
+    const std::size_t row = static_cast<std::size_t>(y) * view.stride;
+    for (int x = 0; x < kTileSize; ++x) {
+      view.inv_w[row + x] = clear_depth;
+      view.ids[row + x] = kBackgroundId;
+      if constexpr (kCountFragments) view.fragments[row + x] = 0;
+    }
+  }
+  TileHiZ hiz;
+  hiz_clear(hiz, tile_x0, tile_y0, clear_depth);
+  for (const Chunk& chunk : chunks) {
+    const std::uint32_t end = chunk.bin_start[tile + 1];
+    for (std::uint32_t k = chunk.bin_start[tile]; k < end; ++k) {
+      // A bin's setups are scattered over its chunk (96 bytes each, 25 MB on sponza), and the
+      // first load of one was the kernel's hottest instruction: fetch four pieces ahead.
+      if (k + kPrefetchAhead < end) {
+        const auto* ahead =
+            reinterpret_cast<const char*>(&chunk.setups[chunk.bin_items[k + kPrefetchAhead]]);
+        __builtin_prefetch(ahead);
+        __builtin_prefetch(ahead + 64);
+      }
+      const std::uint16_t local = chunk.bin_items[k];
+      const TriangleSetup& t = chunk.setups[local];
+      const int x0 = t.min_x > tile_x0 ? t.min_x : tile_x0;
+      const int y0 = t.min_y > tile_y0 ? t.min_y : tile_y0;
+      const int x1 = t.max_x < tile_x0 + kTileSize - 1 ? t.max_x : tile_x0 + kTileSize - 1;
+      const int y1 = t.max_y < tile_y0 + kTileSize - 1 ? t.max_y : tile_y0 + kTileSize - 1;
+      const std::uint32_t id = chunk.first_id + local;
+      // Fragment counts include hidden pixels, so only the plain kernel uses the hierarchical Z.
+      if constexpr (!kCountFragments) {
+        if (hiz_occluded(hiz, view, t, x0, y0, x1, y1)) continue;
+      }
+      if (t.narrow) {
+        // At most 8 pixels wide: one 8-lane span per row, kept inside this tile.
+        const int span_x = x0 < tile_x0 + kTileSize - kLanes ? x0 : tile_x0 + kTileSize - kLanes;
+        raster_span_rows<kCountFragments>(t, span_x, x0, x1, y0, y1, id, view, hiz);
+        continue;
+      }
+      raster_blocks<kCountFragments>(t, x0, x1, y0, y1, id, view, hiz);
+    }
+  }
+  // Resolved while the tile is still in cache.
+  resolve_tile(&view, targets, attributes, tx, ty, out);
+  if (out.reduced != nullptr) reduce_tile(&view, attributes, *out.reduced, tx, ty);
+  if (!kCountFragments && out.keep_visibility) {
+    // The visibility buffer stays for Rasterizer::resolve_reduced. Streaming stores: the lines
+    // go to memory without being read first.
+    for (int y = 0; y < kTileSize; ++y) {
+      const std::size_t src = static_cast<std::size_t>(y) * kTileSize;
+      const std::size_t dst = first + static_cast<std::size_t>(y) * targets.stride;
+      for (int x = 0; x < kTileSize; x += kLanes) {
+        stream(targets.inv_w.data() + dst + x, load(scratch.inv_w + src + x));
+        stream(reinterpret_cast<float*>(targets.ids.data() + dst + x),
+               load(reinterpret_cast<const float*>(scratch.ids + src + x)));
+      }
+    }
+    stream_fence();
   }
 }

@@ -80,6 +80,10 @@ int reduced_block_begin(int index, int full_extent, int reduced_extent);
 // the factor divides the full extent).
 bool reduced_block_table(int full_extent, int reduced_extent, int factor, std::vector<int>& begins);
 
+// Sizes `g` to width × height: depth, and the planes `channels` asks for (the others are
+// emptied). Buffers keep their storage from frame to frame.
+void resize_gbuffer(int width, int height, const GBufferChannels& channels, GBuffer& g);
+
 // Sizes `reduced` for the reduction of a width × height image by `factor`: depth, and the three
 // normal planes when `with_normals` (cleared otherwise); no materials or fragments.
 void resize_reduced_gbuffer(int width, int height, int factor, bool with_normals, GBuffer& reduced);
