@@ -293,6 +293,16 @@ bool same_bits(const std::vector<float>& a, const std::vector<float>& b) {
          (a.empty() || std::memcmp(a.data(), b.data(), a.size() * sizeof(float)) == 0);
 }
 
+// The same reduced G-buffer, bit for bit: size, depth and the three normal planes.
+void check_same_reduced(const GBuffer& got, const GBuffer& expected) {
+  REQUIRE(got.width == expected.width);
+  REQUIRE(got.height == expected.height);
+  CHECK(same_bits(got.depth, expected.depth));
+  CHECK(same_bits(got.normal_x, expected.normal_x));
+  CHECK(same_bits(got.normal_y, expected.normal_y));
+  CHECK(same_bits(got.normal_z, expected.normal_z));
+}
+
 TEST_CASE("the downsample kernel: every SIMD path and thread count picks the brute-force pixel",
           "[ao][resolution]") {
   // Aligned widths run whole vector groups (with a partial tail at 8 and 16 lanes); the others
@@ -320,12 +330,7 @@ TEST_CASE("the downsample kernel: every SIMD path and thread count picks the bru
           auto context = test::make_context(threads, simd);
           GBuffer r;
           REQUIRE(downsample_gbuffer(*context, g, factor, true, r).ok());
-          REQUIRE(r.width == expected.width);
-          REQUIRE(r.height == expected.height);
-          CHECK(same_bits(r.depth, expected.depth));
-          CHECK(same_bits(r.normal_x, expected.normal_x));
-          CHECK(same_bits(r.normal_y, expected.normal_y));
-          CHECK(same_bits(r.normal_z, expected.normal_z));
+          check_same_reduced(r, expected);
           GBuffer depth_only;
           REQUIRE(downsample_gbuffer(*context, g, factor, false, depth_only).ok());
           CHECK(same_bits(depth_only.depth, expected.depth));
@@ -365,12 +370,7 @@ TEST_CASE("the rasterizer's reduced resolve equals downsampling its full G-buffe
           GBuffer expected;
           REQUIRE(downsample_gbuffer(*context, full, factor, true, expected).ok());
           REQUIRE(rasterizer.resolve_reduced(factor, true, reduced).ok());
-          REQUIRE(reduced.width == expected.width);
-          REQUIRE(reduced.height == expected.height);
-          CHECK(same_bits(reduced.depth, expected.depth));
-          CHECK(same_bits(reduced.normal_x, expected.normal_x));
-          CHECK(same_bits(reduced.normal_y, expected.normal_y));
-          CHECK(same_bits(reduced.normal_z, expected.normal_z));
+          check_same_reduced(reduced, expected);
           REQUIRE(rasterizer.resolve_reduced(factor, false, reduced).ok());
           CHECK(same_bits(reduced.depth, expected.depth));
           CHECK(reduced.normal_x.empty());
@@ -396,12 +396,7 @@ TEST_CASE("the rasterizer's reduced resolve equals downsampling its full G-buffe
                     .ok());
             CHECK(same_bits(frame.depth, full.depth));
             CHECK(frame.normal_x.empty() != full_normals);
-            REQUIRE(frame_reduced.width == expected.width);
-            REQUIRE(frame_reduced.height == expected.height);
-            CHECK(same_bits(frame_reduced.depth, expected.depth));
-            CHECK(same_bits(frame_reduced.normal_x, expected.normal_x));
-            CHECK(same_bits(frame_reduced.normal_y, expected.normal_y));
-            CHECK(same_bits(frame_reduced.normal_z, expected.normal_z));
+            check_same_reduced(frame_reduced, expected);
           }
         }
         // Without the visibility buffer there is nothing to reduce after the frame, except
