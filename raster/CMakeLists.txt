@@ -22,6 +22,7 @@ add_library(softao_raster
   src/setup.cpp
   src/tile_kernel_scalar.cpp
   src/tile_kernel_avx2.cpp
+  src/tile_kernel_avx512.cpp
   src/shade.cpp
   src/shade_scalar.cpp
   src/shade_avx2.cpp

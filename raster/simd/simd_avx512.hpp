@@ -9,6 +9,7 @@
 #pragma once
 #include <immintrin.h>
 
+#include <cstddef>
 #include <cstdint>
 
 namespace softao::simd_avx512 {
@@ -193,7 +194,9 @@ inline vmask ge_zero(vint a) {
 }
 
 inline vfloat to_float(vint a) {
-  return {_mm512_cvtepi32_ps(a.v)};
+  // The zero-masked form with every lane on: the same vcvtdq2ps, without GCC 12's plain form
+  // passing _mm512_undefined_ps() through, which -Wuninitialized flags at -O1 (GCC bug 105593).
+  return {_mm512_maskz_cvtepi32_ps(0xFFFF, a.v)};
 }
 inline vint to_int_trunc(vfloat a) {
   return {_mm512_cvttps_epi32(a.v)};
@@ -241,6 +244,43 @@ inline std::int32_t lane(vint a, int i) {
   alignas(64) std::int32_t t[kLanes];
   _mm512_store_si512(t, a.v);
   return t[i];
+}
+
+// Normals and material bits of 16 pixels: lane l of out[c] = base[4 * idx[l] + c] (0 where
+// inactive; inactive indices are never read). Four gathers of one channel each.
+inline void gather_records4(const float* base, vint idx, vmask active, vfloat out[4]) {
+  const __m512i scaled = _mm512_slli_epi32(idx.v, 2);  // records are < 2^30 floats
+  for (int c = 0; c < 4; ++c)
+    out[c].v = _mm512_mask_i32gather_ps(_mm512_setzero_ps(), active.v, scaled, base + c, 4);
+}
+// The low 16 bits of lanes [0, n) to p[0], ..., p[n - 1]; p[n..15] are not touched.
+inline void store_u16_first(std::uint16_t* p, vint a, int n) {
+  const __mmask16 m = n >= kLanes ? __mmask16{0xFFFF} : static_cast<__mmask16>((1u << n) - 1u);
+  _mm256_mask_storeu_epi16(p, m, _mm512_cvtepi32_epi16(a.v));
+}
+// The smallest lane (lanes must not be NaN; the sign of a zero result may differ by path).
+inline float reduce_min(vfloat a) {
+  return _mm512_reduce_min_ps(a.v);
+}
+// The first lane, as a scalar.
+inline std::int32_t first_lane(vint a) {
+  return _mm_cvtsi128_si32(_mm512_castsi512_si128(a.v));
+}
+// Lane i set where bit i of `m` is.
+inline vmask mask_from_bits(int m) {
+  return {static_cast<__mmask16>(m)};
+}
+// Tile rows in vectors: kLanes / 8 = 2 rows of 8 floats, row r at p + r * stride.
+inline vfloat load_rows8(const float* p, std::size_t stride) {
+  return {_mm512_insertf32x8(_mm512_castps256_ps512(_mm256_loadu_ps(p)),
+                             _mm256_loadu_ps(p + stride), 1)};
+}
+// Writes the lanes of `a` selected by `m` into 2 rows of 8 floats at p and p + stride; the
+// others are not touched (masked stores, no read).
+inline void merge_rows8(float* p, std::size_t stride, vmask m, vfloat a) {
+  _mm256_mask_storeu_ps(p, static_cast<__mmask8>(m.v), _mm512_castps512_ps256(a.v));
+  _mm256_mask_storeu_ps(p + stride, static_cast<__mmask8>(m.v >> 8),
+                        _mm512_extractf32x8_ps(a.v, 1));
 }
 
 }  // namespace softao::simd_avx512

@@ -7,6 +7,7 @@
 // as kernels use only these operations (and the build keeps -ffp-contract=off).
 #pragma once
 #include <cmath>
+#include <cstddef>
 #include <cstdint>
 #include <cstring>
 
@@ -347,6 +348,21 @@ inline void store_rgb24_first(std::uint8_t* p, vint a, int n) {
 // The first lane, as a scalar.
 inline std::int32_t first_lane(vint a) {
   return a.v[0];
+}
+// Lane i set where bit i of `m` is.
+inline vmask mask_from_bits(int m) {
+  vmask r;
+  SOFTAO_LANES r.v[i] = ((m >> i) & 1) != 0;
+  return r;
+}
+// Tile rows in vectors: kLanes / 8 rows of 8 floats, row r at p + r * stride (here one row).
+inline vfloat load_rows8(const float* p, std::size_t /*stride*/) {
+  return load(p);
+}
+// Writes the lanes of `a` selected by `m` into kLanes / 8 rows of 8 floats at p + r * stride;
+// the others keep their values.
+inline void merge_rows8(float* p, std::size_t /*stride*/, vmask m, vfloat a) {
+  store(p, select(m, a, load(p)));
 }
 
 #undef SOFTAO_LANES

@@ -145,7 +145,8 @@ struct alignas(64) TileScratch {
   std::uint32_t ids[kTileSize * kTileSize];
 };
 
-// Kernel entry points, one set per instruction set (tile_kernel_scalar.cpp / _avx2.cpp).
+// Kernel entry points, one set per instruction set (tile_kernel_scalar.cpp, _avx2.cpp and
+// _avx512.cpp, the last with two pixel rows per 16-lane vector).
 struct Kernels {
   // Transforms positions [begin, end) (AoS float3, mesh space) by the 3×4 row-major view×world
   // matrix and writes vertices [out_begin, out_begin + count) of `out`.
@@ -169,5 +170,6 @@ struct Kernels {
 
 const Kernels& scalar_kernels();
 const Kernels& avx2_kernels();
+const Kernels& avx512_kernels();
 
 }  // namespace softao::raster

@@ -59,8 +59,19 @@ Projection make_projection(const Camera& camera, int width, int height) {
 }
 
 struct Rasterizer::Impl {
-  explicit Impl(Context& c)
-      : context(c), kernels(c.simd() == SimdPath::kScalar ? scalar_kernels() : avx2_kernels()) {}
+  explicit Impl(Context& c) : context(c), kernels(kernels_for(c.simd())) {}
+
+  static const Kernels& kernels_for(SimdPath path) {
+    switch (path) {
+      case SimdPath::kScalar:
+        return scalar_kernels();
+      case SimdPath::kAvx2:
+        return avx2_kernels();
+      case SimdPath::kAvx512:
+        return avx512_kernels();
+    }
+    return scalar_kernels();
+  }
 
   Context& context;
   const Kernels& kernels;

@@ -1,6 +1,7 @@
-// softao — rasterizer kernels, written once against the 8-lane interface (simd_scalar or
-// simd_avx2, brought in by the including translation unit). Both builds run the same operations
-// in the same order, so they produce bit-identical buffers.
+// softao — rasterizer kernels, written once against the SIMD interface (simd_scalar, simd_avx2
+// or simd_avx512, brought in by the including translation unit). Every build runs the same
+// per-pixel operations in the same order, so all produce bit-identical buffers. A vector covers
+// kRowsPerVector rows of 8 pixels: one row with 8 lanes, two with AVX-512's 16.
 //
 // Included inside namespace softao::raster::<isa> after `using namespace softao::simd_<isa>`.
 
@@ -86,6 +87,50 @@ struct TileView {
 
 inline constexpr int kBlocksPerSide = kTileSize / kBlockSize;
 
+// Pixel rows per vector: lanes [8r, 8r + 8) hold row r of the vector's rows.
+inline constexpr int kRowsPerVector = kLanes / kBlockSize;
+static_assert(kRowsPerVector * kBlockSize == kLanes && kBlockSize % kRowsPerVector == 0);
+
+// Each lane's column within its 8-pixel row, and its row within the vector.
+inline vint lane_column() {
+  if constexpr (kRowsPerVector == 1) return iota_i();
+  return iota_i() & splat_i(kBlockSize - 1);
+}
+inline vint lane_row() {
+  return shr_logical(iota_i(), 3);
+}
+
+// The lanes of a vector starting at row j whose row lies in [j0, j1] (all of them with one row
+// per vector, where loops never leave [j0, j1]).
+inline vmask rows_within(int j, int j0, int j1) {
+  int m = 0;
+  for (int r = 0; r < kRowsPerVector; ++r) {
+    if (j + r >= j0 && j + r <= j1) m |= 0xFF << (kBlockSize * r);
+  }
+  return mask_from_bits(m);
+}
+
+// Depth of the lanes of a vector whose first row lies `row` rows below a span's or block's
+// start: base + step_y · (row + lane row) + lane offset, each lane rounding like the one-row
+// evaluation `(base + step_y · row) + lane offset`.
+inline vfloat rows_depth(float base, float step_y, int row, vfloat lane_offset) {
+  if constexpr (kRowsPerVector == 1) {
+    return splat(base + step_y * static_cast<float>(row)) + lane_offset;
+  } else {
+    return (splat(base) + splat(step_y) * to_float(splat_i(row) + lane_row())) + lane_offset;
+  }
+}
+
+// Counts the covered pixels of a vector whose first pixel is at `offset`.
+inline void count_fragments(const TileView& view, std::size_t offset, vmask covered) {
+  for (int mask = bits(covered); mask != 0; mask &= mask - 1) {
+    const unsigned l = static_cast<unsigned>(__builtin_ctz(static_cast<unsigned>(mask)));
+    std::uint16_t& count =
+        view.fragments[offset + (l % kBlockSize) + (l / kBlockSize) * view.stride];
+    if (count != 0xFFFF) ++count;
+  }
+}
+
 // Block index along one axis of a tile-local pixel coordinate. Those are never negative, so an
 // unsigned division (a shift) gives the same result as the signed one without its fix-up.
 inline int block_of(int tile_local) {
@@ -117,8 +162,9 @@ inline float hiz_block(TileHiZ& hiz, const TileView& view, int block) {
     const float* p = view.inv_w +
                      static_cast<std::size_t>((index / kBlocksPerSide) * kBlockSize) * stride +
                      static_cast<std::size_t>((index % kBlocksPerSide) * kBlockSize);
-    vfloat m = load(p);
-    for (int r = 1; r < kBlockSize; ++r) m = min(m, load(p + r * stride));
+    vfloat m = load_rows8(p, stride);
+    for (int r = kRowsPerVector; r < kBlockSize; r += kRowsPerVector)
+      m = min(m, load_rows8(p + r * stride, stride));
     hiz.farthest[block] = reduce_min(m);
     hiz.dirty &= ~bit;
   }
@@ -212,105 +258,112 @@ inline void raster_block(const TriangleSetup& t, const std::int64_t* at, const B
         depth_upper_bound(depth_block, t.depth_dx, t.depth_dy, kBlockSize - 1, kBlockSize - 1);
     if (bound <= static_cast<double>(hiz_block(hiz, view, block))) return;
   }
+  const vint column = lane_column();
   vint edge_row[3];
-  vint edge_dy[3];
+  vint edge_dy[3];  // per vector of rows
   int crossing = 0;
   for (int e = 0; e < 3; ++e) {
-    if (at[e] + edges.inside_min[e] >= 0) continue;  // the whole block is inside this edge
+    if (at[e] + edges.inside_min[e] >= 0) {  // the whole block is inside this edge
+      edge_row[e] = splat_i(0);
+      edge_dy[e] = splat_i(0);
+      continue;
+    }
     // inside <=> edge + bias >= 0 <=> floor((edge + bias) / 256) + i*step_x + j*step_y >= 0,
     // exactly, because the remainder lies in [0, 256).
     const std::int64_t q = floor_div_subpixel(at[e]);
-    edge_row[crossing] = splat_i(static_cast<std::int32_t>(q)) + iota_i() * splat_i(t.step_x[e]);
-    edge_dy[crossing] = splat_i(t.step_y[e]);
+    edge_row[e] = splat_i(static_cast<std::int32_t>(q)) + column * splat_i(t.step_x[e]);
+    if constexpr (kRowsPerVector > 1) edge_row[e] = edge_row[e] + lane_row() * splat_i(t.step_y[e]);
+    edge_dy[e] = splat_i(t.step_y[e] * kRowsPerVector);
     ++crossing;
   }
 
-  const vfloat depth_lanes = iota_f() * splat(static_cast<float>(t.depth_dx));
+  const vfloat depth_lanes = to_float(column) * splat(static_cast<float>(t.depth_dx));
   const float depth_step_y = static_cast<float>(t.depth_dy);
   const float depth_base = static_cast<float>(depth_block);
 
-  const vint lane_x = iota_i() + splat_i(bx);
+  const vint lane_x = column + splat_i(bx);
   const vmask in_x = (lane_x > splat_i(x0 - 1)) & (lane_x < splat_i(x1 + 1));
   const vfloat id_lanes = bitcast_f(splat_i(static_cast<std::int32_t>(id)));
 
-  // Only the block's rows inside the triangle's (tile-clamped) bounding box.
+  // Only the block's rows inside the triangle's (tile-clamped) bounding box, from the vector
+  // holding row j0.
   const int j0 = y0 > by ? y0 - by : 0;
   const int j1 = y1 < by + kBlockSize - 1 ? y1 - by : kBlockSize - 1;
-  for (int c = 0; c < crossing; ++c) edge_row[c] = edge_row[c] + edge_dy[c] * splat_i(j0);
-  bool wrote = false;
-  for (int j = j0; j <= j1; ++j) {
-    const int y = by + j;
-    {
-      vmask covered = in_x;
-      for (int c = 0; c < crossing; ++c) covered = covered & ge_zero(edge_row[c]);
-      if (any(covered)) {
-        const std::size_t offset = view.at(bx, y);
-        if constexpr (kCountFragments) {
-          for (int mask = bits(covered); mask != 0; mask &= mask - 1) {
-            std::uint16_t& count = view.fragments[offset + static_cast<std::size_t>(__builtin_ctz(
-                                                               static_cast<unsigned>(mask)))];
-            if (count != 0xFFFF) ++count;
-          }
-        }
-        float* depth_ptr = view.inv_w + offset;
-        float* id_ptr = reinterpret_cast<float*>(view.ids + offset);
-        const vfloat depth = splat(depth_base + depth_step_y * static_cast<float>(j)) + depth_lanes;
-        const vmask pass = covered & (depth > load(depth_ptr));
-        store(depth_ptr, select(pass, depth, load(depth_ptr)));
-        store(id_ptr, select(pass, id_lanes, load(id_ptr)));
-        wrote = true;
-      }
-    }
-    for (int c = 0; c < crossing; ++c) edge_row[c] = edge_row[c] + edge_dy[c];
+  const int j_first = j0 - j0 % kRowsPerVector;
+  for (int c = 0; c < 3; ++c)
+    edge_row[c] = edge_row[c] + edge_dy[c] * splat_i(j_first / kRowsPerVector);
+  // No branch on coverage per row: most rows of a block that no edge rejects are covered, and
+  // merging an empty mask changes nothing. The row pointers are locals: the vector stores may
+  // alias anything, so fields read through `view` would be reloaded every row.
+  const std::size_t stride = view.stride, row_step = stride * kRowsPerVector;
+  std::size_t offset = view.at(bx, by + j_first);
+  float* depth_ptr = view.inv_w + offset;
+  float* id_ptr = reinterpret_cast<float*>(view.ids) + offset;
+  int written = 0;
+  for (int j = j_first; j <= j1; j += kRowsPerVector) {
+    // Inside every edge <=> the three values' OR is not negative (whole-block edges are 0).
+    vmask covered = in_x & ge_zero(edge_row[0] | edge_row[1] | edge_row[2]);
+    if constexpr (kRowsPerVector > 1) covered = covered & rows_within(j, j0, j1);
+    if constexpr (kCountFragments) count_fragments(view, offset, covered);
+    const vfloat depth = rows_depth(depth_base, depth_step_y, j, depth_lanes);
+    const vmask pass = covered & (depth > load_rows8(depth_ptr, stride));
+    merge_rows8(depth_ptr, stride, pass, depth);
+    merge_rows8(id_ptr, stride, pass, id_lanes);
+    written |= bits(pass);
+    for (int c = 0; c < 3; ++c) edge_row[c] = edge_row[c] + edge_dy[c];
+    offset += row_step;
+    depth_ptr += row_step;
+    id_ptr += row_step;
   }
-  if (wrote) hiz.dirty |= std::uint64_t{1} << block;
+  if (written != 0) hiz.dirty |= std::uint64_t{1} << block;
 }
 
-// Rows y0..y1 of a narrow triangle, as one 8-pixel span per row starting at span_x. Narrow
-// triangles have x deltas under 8 pixels, which bounds every edge value in the span to int32.
+// Rows y0..y1 of a narrow triangle, as one 8-pixel span per row starting at span_x (from the
+// vector holding row y0). Narrow triangles have x deltas under 8 pixels, which bounds every edge
+// value in the span to int32.
 template <bool kCountFragments>
 inline void raster_span_rows(const TriangleSetup& t, int span_x, int x0, int x1, int y0, int y1,
                              std::uint32_t id, const TileView& view, TileHiZ& hiz) {
+  // Rows are walked in vectors from an aligned row, so a vector's rows share a block row.
+  const int y_first = y0 - (y0 - hiz.tile_y0) % kRowsPerVector;
+  const vint column = lane_column();
   vint edge[3];
-  vint edge_dy[3];
+  vint edge_dy[3];  // per vector of rows
   for (int e = 0; e < 3; ++e) {
     const std::int64_t at = t.edge_origin[e] + (static_cast<std::int64_t>(t.step_x[e]) * span_x +
-                                                static_cast<std::int64_t>(t.step_y[e]) * y0) *
+                                                static_cast<std::int64_t>(t.step_y[e]) * y_first) *
                                                    kSubpixel;
-    edge[e] = splat_i(static_cast<std::int32_t>(floor_div_subpixel(at))) +
-              iota_i() * splat_i(t.step_x[e]);
-    edge_dy[e] = splat_i(t.step_y[e]);
+    edge[e] =
+        splat_i(static_cast<std::int32_t>(floor_div_subpixel(at))) + column * splat_i(t.step_x[e]);
+    if constexpr (kRowsPerVector > 1) edge[e] = edge[e] + lane_row() * splat_i(t.step_y[e]);
+    edge_dy[e] = splat_i(t.step_y[e] * kRowsPerVector);
   }
+  // Depth is evaluated from row y0, as with one row per vector, for bit-identical results.
   const double depth_start = t.depth_origin + t.depth_dx * span_x + t.depth_dy * y0;
-  const vfloat depth_lanes = iota_f() * splat(static_cast<float>(t.depth_dx));
+  const vfloat depth_lanes = to_float(column) * splat(static_cast<float>(t.depth_dx));
   const float depth_step_y = static_cast<float>(t.depth_dy);
   const float depth_base = static_cast<float>(depth_start);
-  const vint lane_x = iota_i() + splat_i(span_x);
+  const vint lane_x = column + splat_i(span_x);
   const vmask in_x = (lane_x > splat_i(x0 - 1)) & (lane_x < splat_i(x1 + 1));
   const vfloat id_lanes = bitcast_f(splat_i(static_cast<std::int32_t>(id)));
   unsigned block_rows = 0;  // bit r: a row of block row r was written
-  for (int y = y0; y <= y1; ++y) {
-    const vmask covered = in_x & ge_zero(edge[0]) & ge_zero(edge[1]) & ge_zero(edge[2]);
-    if (any(covered)) {
-      const std::size_t offset = view.at(span_x, y);
-      if constexpr (kCountFragments) {
-        for (int mask = bits(covered); mask != 0; mask &= mask - 1) {
-          std::uint16_t& count =
-              view.fragments[offset +
-                             static_cast<std::size_t>(__builtin_ctz(static_cast<unsigned>(mask)))];
-          if (count != 0xFFFF) ++count;
-        }
-      }
-      float* depth_ptr = view.inv_w + offset;
-      float* id_ptr = reinterpret_cast<float*>(view.ids + offset);
-      const vfloat depth =
-          splat(depth_base + depth_step_y * static_cast<float>(y - y0)) + depth_lanes;
-      const vfloat stored = load(depth_ptr);
-      const vmask pass = covered & (depth > stored);
-      store(depth_ptr, select(pass, depth, stored));
-      store(id_ptr, select(pass, id_lanes, load(id_ptr)));
-      block_rows |= 1u << block_of(y - hiz.tile_y0);
-    }
+  // No branch on coverage and row pointers in locals, as in raster_block.
+  const std::size_t stride = view.stride, row_step = stride * kRowsPerVector;
+  std::size_t offset = view.at(span_x, y_first);
+  float* depth_ptr = view.inv_w + offset;
+  float* id_ptr = reinterpret_cast<float*>(view.ids) + offset;
+  for (int y = y_first; y <= y1; y += kRowsPerVector) {
+    vmask covered = in_x & ge_zero(edge[0] | edge[1] | edge[2]);
+    if constexpr (kRowsPerVector > 1) covered = covered & rows_within(y, y0, y1);
+    if constexpr (kCountFragments) count_fragments(view, offset, covered);
+    const vfloat depth = rows_depth(depth_base, depth_step_y, y - y0, depth_lanes);
+    const vmask pass = covered & (depth > load_rows8(depth_ptr, stride));
+    merge_rows8(depth_ptr, stride, pass, depth);
+    merge_rows8(id_ptr, stride, pass, id_lanes);
+    block_rows |= static_cast<unsigned>(bits(pass) != 0) << block_of(y - hiz.tile_y0);
+    offset += row_step;
+    depth_ptr += row_step;
+    id_ptr += row_step;
     edge[0] = edge[0] + edge_dy[0];
     edge[1] = edge[1] + edge_dy[1];
     edge[2] = edge[2] + edge_dy[2];
@@ -642,8 +695,9 @@ inline void raster_tile(const std::vector<Chunk>& chunks, int tx, int ty, Raster
         if (hiz_occluded(hiz, view, t, x0, y0, x1, y1)) continue;
       }
       if (t.narrow) {
-        // At most 8 pixels wide: one 8-lane span per row, kept inside this tile.
-        const int span_x = x0 < tile_x0 + kTileSize - kLanes ? x0 : tile_x0 + kTileSize - kLanes;
+        // At most 8 pixels wide: one 8-pixel span per row, kept inside this tile.
+        const int span_x =
+            x0 < tile_x0 + kTileSize - kBlockSize ? x0 : tile_x0 + kTileSize - kBlockSize;
         raster_span_rows<kCountFragments>(t, span_x, x0, x1, y0, y1, id, view, hiz);
         continue;
       }
