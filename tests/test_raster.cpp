@@ -448,23 +448,25 @@ Scene random_soup(int triangles, unsigned seed) {
 }
 }  // namespace
 
-TEST_CASE("bit-identical buffers for 1, 2 and 7 threads and for scalar vs AVX2",
+TEST_CASE("bit-identical buffers for 1, 2 and 7 threads and for scalar vs AVX2 and AVX-512",
           "[raster][threads]") {
   const Scene scene = random_soup(30000, 99);
   const Camera cam = origin_camera(0.5, 20.0, 60.0);
   const GBuffer reference = render(scene, cam, 333, 277, 1, SimdRequest::kScalar);
   std::vector<std::pair<int, SimdRequest>> runs = {{2, SimdRequest::kScalar},
                                                    {7, SimdRequest::kScalar}};
-  if (cpu_has_avx2()) {
-    runs.insert(runs.end(),
-                {{1, SimdRequest::kAvx2}, {2, SimdRequest::kAvx2}, {7, SimdRequest::kAvx2}});
+  for (SimdRequest simd : test::vector_simd()) {
+    runs.insert(runs.end(), {{1, simd}, {2, simd}, {7, simd}});
   }
   std::size_t covered = 0;
   for (std::size_t i = 0; i < reference.pixel_count(); ++i) covered += reference.depth[i] > 0.0f;
   REQUIRE(covered > reference.pixel_count() / 2);
   for (auto [threads, simd] : runs) {
     const GBuffer g = render(scene, cam, 333, 277, threads, simd);
-    INFO("threads " << threads << " simd " << (simd == SimdRequest::kAvx2 ? "avx2" : "scalar"));
+    INFO("threads " << threads << " simd "
+                    << (simd == SimdRequest::kScalar ? "scalar"
+                        : simd == SimdRequest::kAvx2 ? "avx2"
+                                                     : "avx512"));
     REQUIRE(std::memcmp(g.depth.data(), reference.depth.data(), g.depth.size() * sizeof(float)) ==
             0);
     REQUIRE(g.material == reference.material);
