@@ -242,56 +242,81 @@ inline bool block_rejected(const std::int64_t* at, const BlockEdges& b) {
   return ((at[0] + b.inside_max[0]) | (at[1] + b.inside_max[1]) | (at[2] + b.inside_max[2])) < 0;
 }
 
+// A triangle's per-lane constants for its blocks, built once per triangle and tile.
+struct BlockLanes {
+  vint edge_offset[3];  // per lane: column · step_x + row · step_y, on top of the block's q
+  vint edge_dy[3];      // per vector of rows
+  vfloat depth_lanes;   // per lane: column · depth_dx
+  vfloat id_lanes;
+  float depth_step_y = 0.0f;
+  // depth_upper_bound(start, dx, dy, 7, 7) = ((start + reach) + size(start) · 2^-20) + 2^-100
+  // with size(start) = (|start| + size_dx) + size_dy, in its order of operations.
+  double reach = 0.0, size_dx = 0.0, size_dy = 0.0;
+};
+
+inline BlockLanes block_lanes(const TriangleSetup& t, std::uint32_t id) {
+  BlockLanes l;
+  const vint column = lane_column();
+  for (int e = 0; e < 3; ++e) {
+    l.edge_offset[e] = column * splat_i(t.step_x[e]);
+    if constexpr (kRowsPerVector > 1)
+      l.edge_offset[e] = l.edge_offset[e] + lane_row() * splat_i(t.step_y[e]);
+    l.edge_dy[e] = splat_i(t.step_y[e] * kRowsPerVector);
+  }
+  l.depth_lanes = to_float(column) * splat(static_cast<float>(t.depth_dx));
+  l.id_lanes = bitcast_f(splat_i(static_cast<std::int32_t>(id)));
+  l.depth_step_y = static_cast<float>(t.depth_dy);
+  constexpr int kSpan = kBlockSize - 1;
+  const double dx = t.depth_dx, dy = t.depth_dy;
+  l.reach = (dx > 0.0 ? dx * kSpan : 0.0) + (dy > 0.0 ? dy * kSpan : 0.0);
+  l.size_dx = magnitude(dx) * (kSpan + 16);
+  l.size_dy = magnitude(dy) * (kSpan + 16);
+  return l;
+}
+
+// Edge value that stands for an edge covering the whole block: positive after any 7 row steps
+// (|step_y| < 2^25) and far from overflow.
+inline constexpr std::int32_t kInsideEdge = 1 << 30;
+
 // One 8×8 block of one triangle, whose edge values at the block origin are `at` and which no edge
-// rejects. Edges that cover the whole block are skipped per row; the others are evaluated exactly
-// in int32 (see ScreenMapping's guard band for the bounds). Without fragment counting, blocks
+// rejects. Edges that cover the whole block take kInsideEdge; the others are evaluated exactly in
+// int32 (see ScreenMapping's guard band for the bounds). Without fragment counting, blocks
 // hidden behind the hierarchical Z are skipped.
 template <bool kCountFragments>
-inline void raster_block(const TriangleSetup& t, const std::int64_t* at, const BlockEdges& edges,
-                         int bx, int by, int x0, int x1, int y0, int y1, std::uint32_t id,
+inline void raster_block(const TriangleSetup& t, const BlockLanes& lanes, const std::int64_t* at,
+                         const BlockEdges& edges, int bx, int by, int x0, int x1, int y0, int y1,
                          const TileView& view, TileHiZ& hiz) {
   const double depth_block = t.depth_origin + t.depth_dx * bx + t.depth_dy * by;
   const int block = hiz_index(bx - hiz.tile_x0, by - hiz.tile_y0);
-  // The hierarchical Z first: a hidden block then costs no int32 edge set-up.
+  // The hierarchical Z first: a hidden block then costs no int32 edge set-up. The bound is
+  // depth_upper_bound's, with its per-triangle terms from `lanes`.
   if constexpr (!kCountFragments) {
-    const double bound =
-        depth_upper_bound(depth_block, t.depth_dx, t.depth_dy, kBlockSize - 1, kBlockSize - 1);
+    const double size = (magnitude(depth_block) + lanes.size_dx) + lanes.size_dy;
+    const double bound = depth_block + lanes.reach + size * 0x1p-20 + 0x1p-100;
     if (bound <= static_cast<double>(hiz_block(hiz, view, block))) return;
   }
-  const vint column = lane_column();
   vint edge_row[3];
-  vint edge_dy[3];  // per vector of rows
-  int crossing = 0;
   for (int e = 0; e < 3; ++e) {
-    if (at[e] + edges.inside_min[e] >= 0) {  // the whole block is inside this edge
-      edge_row[e] = splat_i(0);
-      edge_dy[e] = splat_i(0);
-      continue;
-    }
     // inside <=> edge + bias >= 0 <=> floor((edge + bias) / 256) + i*step_x + j*step_y >= 0,
     // exactly, because the remainder lies in [0, 256).
-    const std::int64_t q = floor_div_subpixel(at[e]);
-    edge_row[e] = splat_i(static_cast<std::int32_t>(q)) + column * splat_i(t.step_x[e]);
-    if constexpr (kRowsPerVector > 1) edge_row[e] = edge_row[e] + lane_row() * splat_i(t.step_y[e]);
-    edge_dy[e] = splat_i(t.step_y[e] * kRowsPerVector);
-    ++crossing;
+    edge_row[e] =
+        at[e] + edges.inside_min[e] >= 0
+            ? splat_i(kInsideEdge)
+            : splat_i(static_cast<std::int32_t>(floor_div_subpixel(at[e]))) + lanes.edge_offset[e];
   }
-
-  const vfloat depth_lanes = to_float(column) * splat(static_cast<float>(t.depth_dx));
-  const float depth_step_y = static_cast<float>(t.depth_dy);
   const float depth_base = static_cast<float>(depth_block);
-
-  const vint lane_x = column + splat_i(bx);
+  const vint lane_x = lane_column() + splat_i(bx);
   const vmask in_x = (lane_x > splat_i(x0 - 1)) & (lane_x < splat_i(x1 + 1));
-  const vfloat id_lanes = bitcast_f(splat_i(static_cast<std::int32_t>(id)));
 
   // Only the block's rows inside the triangle's (tile-clamped) bounding box, from the vector
   // holding row j0.
   const int j0 = y0 > by ? y0 - by : 0;
   const int j1 = y1 < by + kBlockSize - 1 ? y1 - by : kBlockSize - 1;
   const int j_first = j0 - j0 % kRowsPerVector;
-  for (int c = 0; c < 3; ++c)
-    edge_row[c] = edge_row[c] + edge_dy[c] * splat_i(j_first / kRowsPerVector);
+  if (j_first > 0) {
+    for (int e = 0; e < 3; ++e)
+      edge_row[e] = edge_row[e] + lanes.edge_dy[e] * splat_i(j_first / kRowsPerVector);
+  }
   // No branch on coverage per row: most rows of a block that no edge rejects are covered, and
   // merging an empty mask changes nothing. The row pointers are locals: the vector stores may
   // alias anything, so fields read through `view` would be reloaded every row.
@@ -301,16 +326,16 @@ inline void raster_block(const TriangleSetup& t, const std::int64_t* at, const B
   float* id_ptr = reinterpret_cast<float*>(view.ids) + offset;
   int written = 0;
   for (int j = j_first; j <= j1; j += kRowsPerVector) {
-    // Inside every edge <=> the three values' OR is not negative (whole-block edges are 0).
+    // Inside every edge <=> the three values' OR is not negative.
     vmask covered = in_x & ge_zero(edge_row[0] | edge_row[1] | edge_row[2]);
     if constexpr (kRowsPerVector > 1) covered = covered & rows_within(j, j0, j1);
     if constexpr (kCountFragments) count_fragments(view, offset, covered);
-    const vfloat depth = rows_depth(depth_base, depth_step_y, j, depth_lanes);
+    const vfloat depth = rows_depth(depth_base, lanes.depth_step_y, j, lanes.depth_lanes);
     const vmask pass = covered & (depth > load_rows8(depth_ptr, stride));
     merge_rows8(depth_ptr, stride, pass, depth);
-    merge_rows8(id_ptr, stride, pass, id_lanes);
+    merge_rows8(id_ptr, stride, pass, lanes.id_lanes);
     written |= bits(pass);
-    for (int c = 0; c < 3; ++c) edge_row[c] = edge_row[c] + edge_dy[c];
+    for (int e = 0; e < 3; ++e) edge_row[e] = edge_row[e] + lanes.edge_dy[e];
     offset += row_step;
     depth_ptr += row_step;
     id_ptr += row_step;
@@ -347,7 +372,8 @@ inline void raster_span_rows(const TriangleSetup& t, int span_x, int x0, int x1,
   const vmask in_x = (lane_x > splat_i(x0 - 1)) & (lane_x < splat_i(x1 + 1));
   const vfloat id_lanes = bitcast_f(splat_i(static_cast<std::int32_t>(id)));
   unsigned block_rows = 0;  // bit r: a row of block row r was written
-  // No branch on coverage and row pointers in locals, as in raster_block.
+  // No branch on coverage, and row pointers and the tile origin in locals, as in raster_block.
+  const int tile_y0 = hiz.tile_y0;
   const std::size_t stride = view.stride, row_step = stride * kRowsPerVector;
   std::size_t offset = view.at(span_x, y_first);
   float* depth_ptr = view.inv_w + offset;
@@ -360,7 +386,7 @@ inline void raster_span_rows(const TriangleSetup& t, int span_x, int x0, int x1,
     const vmask pass = covered & (depth > load_rows8(depth_ptr, stride));
     merge_rows8(depth_ptr, stride, pass, depth);
     merge_rows8(id_ptr, stride, pass, id_lanes);
-    block_rows |= static_cast<unsigned>(bits(pass) != 0) << block_of(y - hiz.tile_y0);
+    block_rows |= static_cast<unsigned>(bits(pass) != 0) << block_of(y - tile_y0);
     offset += row_step;
     depth_ptr += row_step;
     id_ptr += row_step;
@@ -384,11 +410,12 @@ inline void raster_blocks(const TriangleSetup& t, int x0, int x1, int y0, int y1
                           const TileView& view, TileHiZ& hiz) {
   const int bx0 = x0 & ~(kBlockSize - 1), by0 = y0 & ~(kBlockSize - 1);
   BlockEdges edges = block_edges_at(t, bx0, by0);
+  const BlockLanes lanes = block_lanes(t, id);
   for (int by = by0; by <= y1; by += kBlockSize) {
     std::int64_t at[3] = {edges.at[0], edges.at[1], edges.at[2]};
     for (int bx = bx0; bx <= x1; bx += kBlockSize) {
       if (!block_rejected(at, edges))
-        raster_block<kCountFragments>(t, at, edges, bx, by, x0, x1, y0, y1, id, view, hiz);
+        raster_block<kCountFragments>(t, lanes, at, edges, bx, by, x0, x1, y0, y1, view, hiz);
       for (int e = 0; e < 3; ++e) at[e] += edges.block_dx[e];
     }
     for (int e = 0; e < 3; ++e) edges.at[e] += edges.block_dy[e];
