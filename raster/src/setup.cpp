@@ -67,56 +67,95 @@ inline void store_streaming(TriangleSetup* destination, const TriangleSetup& set
 #endif
 }
 
+// What the per-triangle loop needs of one instance, copied so that it stays in registers across
+// the stores of a chunk (which the compiler must otherwise assume may alias the instance).
+struct InstanceState {
+  std::size_t first_vertex;
+  std::uint32_t material;
+  bool cull_back, mirrored;
+};
+
 class ChunkBuilder {
  public:
-  ChunkBuilder(const SetupFrame& frame, Chunk& chunk) : frame_(frame), chunk_(chunk) {}
+  ChunkBuilder(const SetupFrame& frame, Chunk& chunk)
+      : chunk_(chunk),
+        mapping_(frame.mapping),
+        x_(frame.vertices->x.data()),
+        y_(frame.vertices->y.data()),
+        z_(frame.vertices->z.data()),
+        sx_(frame.vertices->sx.data()),
+        sy_(frame.vertices->sy.data()),
+        inv_w_(frame.vertices->inv_w.data()),
+        outcode_(frame.vertices->outcode.data()),
+        last_x_(frame.width - 1),
+        last_y_(frame.height - 1),
+        tiles_x_(frame.tiles_x),
+        setups_(chunk.setups.data()),
+        setup_capacity_(chunk.setups.size()),
+        pairs_(chunk.scratch_pairs.data()),
+        pair_capacity_(chunk.scratch_pairs.size()) {}
 
-  void triangle(const InstanceRange& instance, const std::uint32_t* index) {
-    const VertexBuffer& v = *frame_.vertices;
+  // Triangles [begin, end) of the global order, all of `instance`.
+  void instance_triangles(const InstanceRange& instance, std::size_t begin, std::size_t end) {
+    const InstanceState state{instance.first_vertex, instance.material, instance.cull_back,
+                              instance.mirrored};
+    const std::uint32_t* index =
+        instance.mesh->indices.data() + 3 * (begin - instance.first_triangle);
+    for (std::size_t g = begin; g < end; ++g, index += 3) triangle(state, index);
+  }
+
+  // Writes the counters back; returns how many (tile, local) pairs scratch_pairs holds.
+  std::size_t finish() {
+    chunk_.setup_count = setup_count_;
+    chunk_.rasterized = setup_count_;  // every binned piece got exactly one setup
+    chunk_.dropped = dropped_;
+    chunk_.culled = culled_;
+    return pair_count_;
+  }
+
+ private:
+  void triangle(const InstanceState& instance, const std::uint32_t* index) {
     const std::size_t i[3] = {instance.first_vertex + index[0], instance.first_vertex + index[1],
                               instance.first_vertex + index[2]};
-    const std::int32_t c0 = v.outcode[i[0]], c1 = v.outcode[i[1]], c2 = v.outcode[i[2]];
-    if ((c0 | c1 | c2) & kNonFinite) {
-      ++chunk_.dropped;
+    const std::int32_t c0 = outcode_[i[0]], c1 = outcode_[i[1]], c2 = outcode_[i[2]];
+    const std::int32_t any = c0 | c1 | c2;
+    if (any & kNonFinite) {
+      ++dropped_;
       return;
     }
     constexpr std::int32_t kFrustum = kBehindNear | kBeyondFar | kLeft | kRight | kBelow | kAbove;
     if (c0 & c1 & c2 & kFrustum) {
-      ++chunk_.culled;
+      ++culled_;
       return;
     }
-    if (((c0 | c1 | c2) & (kBehindNear | kOutsideGuard)) == 0) {
-      const ScreenVertex s[3] = {{v.sx[i[0]], v.sy[i[0]], v.inv_w[i[0]]},
-                                 {v.sx[i[1]], v.sy[i[1]], v.inv_w[i[1]]},
-                                 {v.sx[i[2]], v.sy[i[2]], v.inv_w[i[2]]}};
-      const std::int64_t area = signed_area(s[0], s[1], s[2]);
+    if ((any & (kBehindNear | kOutsideGuard)) == 0) {
+      const ScreenVertex s0{sx_[i[0]], sy_[i[0]], inv_w_[i[0]]};
+      const ScreenVertex s1{sx_[i[1]], sy_[i[1]], inv_w_[i[1]]};
+      const ScreenVertex s2{sx_[i[2]], sy_[i[2]], inv_w_[i[2]]};
+      const std::int64_t area = signed_area(s0, s1, s2);
       if (area == 0) {
-        ++chunk_.dropped;
+        ++dropped_;
         return;
       }
       // y points down on screen: a counter-clockwise triangle (as seen) has negative area.
       const bool front = (area < 0) != instance.mirrored;
       if (instance.cull_back && !front) {
-        ++chunk_.culled;
+        ++culled_;
         return;
       }
-      if (!emit(s[0], s[1], s[2], area, i, instance.material)) ++chunk_.culled;
+      if (!emit(s0, s1, s2, area, i, instance.material)) ++culled_;
       return;
     }
     clipped_triangle(instance, i);
   }
 
- private:
   static std::int64_t signed_area(const ScreenVertex& a, const ScreenVertex& b,
                                   const ScreenVertex& c) {
     return static_cast<std::int64_t>(b.x - a.x) * (c.y - a.y) -
            static_cast<std::int64_t>(c.x - a.x) * (b.y - a.y);
   }
 
-  glm::dvec3 view_position(std::size_t i) const {
-    const VertexBuffer& v = *frame_.vertices;
-    return {v.x[i], v.y[i], v.z[i]};
-  }
+  glm::dvec3 view_position(std::size_t i) const { return {x_[i], y_[i], z_[i]}; }
 
   // Face normal in view space, turned to face the eye (the origin).
   TriangleAttributes make_attributes(const std::size_t* i, std::uint32_t material) const {
@@ -133,18 +172,19 @@ class ChunkBuilder {
     return a;
   }
 
-  void clipped_triangle(const InstanceRange& instance, const std::size_t* i) {
-    const ScreenMapping& map = frame_.mapping;
+  // Rare (a vertex behind the near plane or outside the guard band): kept out of the hot loop.
+  [[gnu::noinline]] void clipped_triangle(const InstanceState& instance, const std::size_t* i) {
+    const ScreenMapping& map = mapping_;
     const glm::dvec3 p[3] = {view_position(i[0]), view_position(i[1]), view_position(i[2])};
     const double facing = glm::dot(glm::cross(p[1] - p[0], p[2] - p[0]), -p[0]);
     if (facing == 0.0 || !std::isfinite(facing)) {
-      ++chunk_.dropped;
+      ++dropped_;
       return;
     }
     const bool seen_ccw = facing > 0.0;
     const bool front = seen_ccw != instance.mirrored;
     if (instance.cull_back && !front) {
-      ++chunk_.culled;
+      ++culled_;
       return;
     }
     ClipVertex a[16], b[16];
@@ -169,15 +209,14 @@ class ChunkBuilder {
       n = clip_polygon(a, n, b, [&](const ClipVertex& c) { return c.y * hh + (gy1 - hh) * c.w; });
     }
     if (n < 3) {
-      ++chunk_.culled;
+      ++culled_;
       return;
     }
-    const VertexBuffer& v = *frame_.vertices;
     ScreenVertex s[16];
     for (int k = 0; k < n; ++k) {
       const int o = poly[k].original;
-      if (o >= 0 && (v.outcode[i[o]] & (kBehindNear | kOutsideGuard)) == 0) {
-        s[k] = {v.sx[i[o]], v.sy[i[o]], v.inv_w[i[o]]};  // exactly as its unclipped neighbours
+      if (o >= 0 && (outcode_[i[o]] & (kBehindNear | kOutsideGuard)) == 0) {
+        s[k] = {sx_[i[o]], sy_[i[o]], inv_w_[i[o]]};  // exactly as its unclipped neighbours
       } else {
         const double sx = poly[k].x / poly[k].w * hw + hw, sy = hh - poly[k].y / poly[k].w * hh;
         s[k] = {static_cast<std::int32_t>(std::llround(sx * kSubpixel)),
@@ -192,19 +231,20 @@ class ChunkBuilder {
       if (area == 0 || (area < 0) != seen_ccw) continue;
       any = emit(s[0], s[k], s[k + 1], area, i, instance.material) || any;
     }
-    if (!any) ++chunk_.culled;
+    if (!any) ++culled_;
   }
 
   // Edge functions, depth plane, bounding box and bins of one piece. Returns false when it covers
   // no pixel centre's bounding box inside the image.
   // `snapped_area` is the caller's signed_area(v0, v1, v2), passed in rather than recomputed.
   // `vertex` and `material` give the attributes, computed only for pieces that get binned.
-  bool emit(ScreenVertex v0, ScreenVertex v1, ScreenVertex v2, std::int64_t snapped_area,
-            const std::size_t* vertex, std::uint32_t material) {
+  // Inlined into the hot loop, so the vertices stay in registers rather than being passed.
+  [[gnu::always_inline]] bool emit(ScreenVertex v0, ScreenVertex v1, ScreenVertex v2,
+                                   std::int64_t snapped_area, const std::size_t* vertex,
+                                   std::uint32_t material) {
     if (snapped_area < 0) std::swap(v1, v2);  // make the inside positive
-    const ScreenVertex v[3] = {v0, v1, v2};
-    const std::int32_t min_x = std::min({v0.x, v1.x, v2.x}), max_x = std::max({v0.x, v1.x, v2.x});
-    const std::int32_t min_y = std::min({v0.y, v1.y, v2.y}), max_y = std::max({v0.y, v1.y, v2.y});
+    const std::int32_t min_x = min3(v0.x, v1.x, v2.x), max_x = max3(v0.x, v1.x, v2.x);
+    const std::int32_t min_y = min3(v0.y, v1.y, v2.y), max_y = max3(v0.y, v1.y, v2.y);
     constexpr std::int64_t kHalf = kSubpixel / 2;
     TriangleSetup t;  // every field is assigned below
     t.min_x = static_cast<std::int32_t>(
@@ -212,23 +252,15 @@ class ChunkBuilder {
     t.min_y = static_cast<std::int32_t>(
         std::max<std::int64_t>(floor_div_subpixel(min_y - kHalf + kSubpixel - 1), 0));
     t.max_x = static_cast<std::int32_t>(
-        std::min<std::int64_t>(floor_div_subpixel(max_x - kHalf), frame_.width - 1));
+        std::min<std::int64_t>(floor_div_subpixel(max_x - kHalf), last_x_));
     t.max_y = static_cast<std::int32_t>(
-        std::min<std::int64_t>(floor_div_subpixel(max_y - kHalf), frame_.height - 1));
+        std::min<std::int64_t>(floor_div_subpixel(max_y - kHalf), last_y_));
     if (t.min_x > t.max_x || t.min_y > t.max_y) return false;
     t.narrow = max_x - min_x < 8 * kSubpixel;
 
-    for (int e = 0; e < 3; ++e) {
-      const ScreenVertex& a = v[e];
-      const ScreenVertex& b = v[(e + 1) % 3];
-      const std::int32_t dx = b.x - a.x, dy = b.y - a.y;
-      // Top-left rule (y down, inside positive): left edges go up, top edges go right.
-      const bool top_left = dy < 0 || (dy == 0 && dx > 0);
-      t.step_x[e] = -dy;
-      t.step_y[e] = dx;
-      t.edge_origin[e] = static_cast<std::int64_t>(-dy) * (kHalf - a.x) +
-                         static_cast<std::int64_t>(dx) * (kHalf - a.y) + (top_left ? 0 : -1);
-    }
+    edge(t, 0, v0, v1);
+    edge(t, 1, v1, v2);
+    edge(t, 2, v2, v0);
 
     // Depth plane of 1/w over pixel coordinates, from the snapped vertices.
     const double x0 = v0.x / double(kSubpixel), y0 = v0.y / double(kSubpixel);
@@ -241,27 +273,72 @@ class ChunkBuilder {
     t.depth_dy = (z2 * x1 - z1 * x2) / area;
     t.depth_origin = z0 + t.depth_dx * (0.5 - x0) + t.depth_dy * (0.5 - y0);
 
-    const std::size_t local = chunk_.setup_count;
-    bool binned = false;
+    const std::size_t local = setup_count_;
+    // min_x, min_y >= 0 and max_x >= min_x here, so the shifts are the divisions by kTileSize.
     const int tx0 = t.min_x / kTileSize, tx1 = t.max_x / kTileSize;
     const int ty0 = t.min_y / kTileSize, ty1 = t.max_y / kTileSize;
-    const bool test_tiles = (tx1 - tx0) > 1 && (ty1 - ty0) > 1;
-    for (int ty = ty0; ty <= ty1; ++ty) {
-      for (int tx = tx0; tx <= tx1; ++tx) {
-        if (test_tiles && !overlaps_tile(t, tx * kTileSize, ty * kTileSize)) continue;
-        chunk_.scratch_pairs.push_back(
-            (static_cast<std::uint32_t>(ty * frame_.tiles_x + tx) << 16) |
-            static_cast<std::uint32_t>(local));
-        binned = true;
+    const std::uint32_t id = static_cast<std::uint32_t>(local);
+    if (tx0 == tx1 && ty0 == ty1) {  // most pieces lie in one tile
+      reserve_pairs(1);
+      pairs_[pair_count_++] = (static_cast<std::uint32_t>(ty0 * tiles_x_ + tx0) << 16) | id;
+    } else {
+      reserve_pairs(static_cast<std::size_t>(tx1 - tx0 + 1) *
+                    static_cast<std::size_t>(ty1 - ty0 + 1));
+      std::uint32_t* out = pairs_ + pair_count_;
+      const bool test_tiles = (tx1 - tx0) > 1 && (ty1 - ty0) > 1;
+      for (int ty = ty0; ty <= ty1; ++ty) {
+        for (int tx = tx0; tx <= tx1; ++tx) {
+          if (test_tiles && !overlaps_tile(t, tx * kTileSize, ty * kTileSize)) continue;
+          *out++ = (static_cast<std::uint32_t>(ty * tiles_x_ + tx) << 16) | id;
+        }
       }
+      const std::size_t binned = static_cast<std::size_t>(out - (pairs_ + pair_count_));
+      if (binned == 0) return false;
+      pair_count_ += binned;
     }
-    if (!binned) return false;
-    if (local == chunk_.setups.size()) chunk_.setups.resize(std::max<std::size_t>(256, 2 * local));
-    store_streaming(&chunk_.setups[local], t);
-    chunk_.setup_count = local + 1;
+    if (local == setup_capacity_) grow_setups();
+    store_streaming(setups_ + local, t);
+    setup_count_ = local + 1;
     chunk_.attributes.push_back(make_attributes(vertex, material));
-    ++chunk_.rasterized;
     return true;
+  }
+
+  static std::int32_t min3(std::int32_t a, std::int32_t b, std::int32_t c) {
+    const std::int32_t ab = a < b ? a : b;
+    return ab < c ? ab : c;
+  }
+  static std::int32_t max3(std::int32_t a, std::int32_t b, std::int32_t c) {
+    const std::int32_t ab = a > b ? a : b;
+    return ab > c ? ab : c;
+  }
+
+  // Edge e from a to b: steps and the edge function at pixel (0, 0)'s centre.
+  static void edge(TriangleSetup& t, int e, ScreenVertex a, ScreenVertex b) {
+    constexpr std::int64_t kHalf = kSubpixel / 2;
+    const std::int32_t dx = b.x - a.x, dy = b.y - a.y;
+    // Top-left rule (y down, inside positive): left edges go up, top edges go right.
+    const bool top_left = dy < 0 || (dy == 0 && dx > 0);
+    t.step_x[e] = -dy;
+    t.step_y[e] = dx;
+    t.edge_origin[e] = static_cast<std::int64_t>(-dy) * (kHalf - a.x) +
+                       static_cast<std::int64_t>(dx) * (kHalf - a.y) + (top_left ? 0 : -1);
+  }
+
+  // Room for `more` pairs past pair_count_. scratch_pairs is never shrunk (its size is the
+  // capacity here), so once grown a frame writes it through a plain pointer.
+  void reserve_pairs(std::size_t more) {
+    if (pair_count_ + more <= pair_capacity_) [[likely]]
+      return;
+    chunk_.scratch_pairs.resize(
+        std::max<std::size_t>({1024, 2 * pair_capacity_, pair_count_ + more}));
+    pairs_ = chunk_.scratch_pairs.data();
+    pair_capacity_ = chunk_.scratch_pairs.size();
+  }
+
+  [[gnu::noinline]] void grow_setups() {
+    chunk_.setups.resize(std::max<std::size_t>(256, 2 * setup_capacity_));
+    setups_ = chunk_.setups.data();
+    setup_capacity_ = chunk_.setups.size();
   }
 
   // Conservative: false only if some edge excludes every pixel centre of the tile.
@@ -277,18 +354,34 @@ class ChunkBuilder {
     return true;
   }
 
-  const SetupFrame& frame_;
   Chunk& chunk_;
+  const ScreenMapping mapping_;
+  // The vertex planes, looked up once per chunk rather than through the vectors per triangle.
+  const float* const x_;
+  const float* const y_;
+  const float* const z_;
+  const std::int32_t* const sx_;
+  const std::int32_t* const sy_;
+  const float* const inv_w_;
+  const std::int32_t* const outcode_;
+  const std::int32_t last_x_, last_y_;  // the image's last pixel column and row
+  const int tiles_x_;
+  // The chunk's setups: [0, setup_count_) written, setup_capacity_ = setups.size().
+  TriangleSetup* setups_;
+  std::size_t setup_capacity_;
+  std::size_t setup_count_ = 0;
+  // The chunk's scratch pairs: [0, pair_count_) written, pair_capacity_ = scratch_pairs.size().
+  std::uint32_t* pairs_;
+  std::size_t pair_capacity_;
+  std::size_t pair_count_ = 0;
+  std::uint64_t dropped_ = 0, culled_ = 0;
 };
 
 }  // namespace
 
 void setup_and_bin_chunk(const SetupFrame& frame, std::size_t first, std::size_t count,
                          Chunk& chunk) {
-  chunk.setup_count = 0;  // the storage stays: see store_streaming
-  chunk.attributes.clear();
-  chunk.scratch_pairs.clear();
-  chunk.rasterized = chunk.dropped = chunk.culled = 0;
+  chunk.attributes.clear();  // setups and scratch_pairs keep their size: see ChunkBuilder
 
   const std::vector<InstanceRange>& instances = *frame.instances;
   // The instance holding triangle `first`: the last one starting at or before it.
@@ -297,22 +390,28 @@ void setup_and_bin_chunk(const SetupFrame& frame, std::size_t first, std::size_t
                        [](std::size_t g, const InstanceRange& r) { return g < r.first_triangle; });
   std::size_t k = static_cast<std::size_t>(it - instances.begin()) - 1;
   ChunkBuilder builder(frame, chunk);
-  for (std::size_t g = first; g < first + count; ++g) {
-    while (k + 1 < instances.size() && g >= instances[k + 1].first_triangle) ++k;
-    const InstanceRange& instance = instances[k];
-    builder.triangle(instance, instance.mesh->indices.data() + 3 * (g - instance.first_triangle));
+  const std::size_t last = first + count;
+  // Instance by instance: instance k holds [first_triangle, the next one's first_triangle).
+  for (std::size_t g = first; g < last; ++k) {
+    const std::size_t next = k + 1 < instances.size() ? instances[k + 1].first_triangle : last;
+    const std::size_t end = std::min(next, last);
+    if (g >= end) continue;  // an instance without triangles
+    builder.instance_triangles(instances[k], g, end);
+    g = end;
   }
+  const std::size_t pair_count = builder.finish();
+  const std::uint32_t* pairs = chunk.scratch_pairs.data();
 
   // Counting sort of (tile, local) pairs by tile; stable, so each bin keeps submission order.
   const std::size_t tiles = static_cast<std::size_t>(frame.tiles_x) * frame.tiles_y;
   chunk.bin_start.assign(tiles + 1, 0);
-  for (std::uint32_t pair : chunk.scratch_pairs) ++chunk.bin_start[(pair >> 16) + 1];
+  for (std::size_t p = 0; p < pair_count; ++p) ++chunk.bin_start[(pairs[p] >> 16) + 1];
   for (std::size_t t = 0; t < tiles; ++t) chunk.bin_start[t + 1] += chunk.bin_start[t];
-  chunk.bin_items.resize(chunk.scratch_pairs.size());
+  chunk.bin_items.resize(pair_count);
   std::vector<std::uint32_t>& cursor = chunk.scratch_cursor;
   cursor.assign(chunk.bin_start.begin(), chunk.bin_start.end() - 1);
-  for (std::uint32_t pair : chunk.scratch_pairs) {
-    chunk.bin_items[cursor[pair >> 16]++] = static_cast<std::uint16_t>(pair & 0xFFFF);
+  for (std::size_t p = 0; p < pair_count; ++p) {
+    chunk.bin_items[cursor[pairs[p] >> 16]++] = static_cast<std::uint16_t>(pairs[p] & 0xFFFF);
   }
 #if defined(__SSE2__)
   _mm_sfence();  // the streamed setups are visible before the tile stage reads them
