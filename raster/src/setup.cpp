@@ -25,7 +25,7 @@ struct ScreenVertex {
 };
 
 // floor(value / 256): an arithmetic shift (well defined for negative values since C++20).
-std::int64_t floor_div_subpixel(std::int64_t value) {
+std::int32_t floor_div_subpixel(std::int32_t value) {
   return value >> kSubpixelBits;
 }
 
@@ -66,6 +66,11 @@ inline void store_streaming(TriangleSetup* destination, const TriangleSetup& set
   *destination = setup;
 #endif
 }
+
+// A triangle's three vertices in the frame's VertexBuffer.
+struct VertexIds {
+  std::size_t v[3];
+};
 
 // What the per-triangle loop needs of one instance, copied so that it stays in registers across
 // the stores of a chunk (which the compiler must otherwise assume may alias the instance).
@@ -115,8 +120,9 @@ class ChunkBuilder {
 
  private:
   void triangle(const InstanceState& instance, const std::uint32_t* index) {
-    const std::size_t i[3] = {instance.first_vertex + index[0], instance.first_vertex + index[1],
-                              instance.first_vertex + index[2]};
+    const VertexIds ids{{instance.first_vertex + index[0], instance.first_vertex + index[1],
+                         instance.first_vertex + index[2]}};
+    const std::size_t* i = ids.v;
     const std::int32_t c0 = outcode_[i[0]], c1 = outcode_[i[1]], c2 = outcode_[i[2]];
     const std::int32_t any = c0 | c1 | c2;
     if (any & kNonFinite) {
@@ -143,10 +149,10 @@ class ChunkBuilder {
         ++culled_;
         return;
       }
-      if (!emit(s0, s1, s2, area, i, instance.material)) ++culled_;
+      if (!emit(s0, s1, s2, area, ids, instance.material)) ++culled_;
       return;
     }
-    clipped_triangle(instance, i);
+    clipped_triangle(instance, ids);
   }
 
   static std::int64_t signed_area(const ScreenVertex& a, const ScreenVertex& b,
@@ -158,7 +164,8 @@ class ChunkBuilder {
   glm::dvec3 view_position(std::size_t i) const { return {x_[i], y_[i], z_[i]}; }
 
   // Face normal in view space, turned to face the eye (the origin).
-  TriangleAttributes make_attributes(const std::size_t* i, std::uint32_t material) const {
+  TriangleAttributes make_attributes(const VertexIds& ids, std::uint32_t material) const {
+    const std::size_t* i = ids.v;
     const glm::dvec3 p0 = view_position(i[0]);
     glm::dvec3 n = glm::cross(view_position(i[1]) - p0, view_position(i[2]) - p0);
     const double length = glm::length(n);
@@ -173,7 +180,8 @@ class ChunkBuilder {
   }
 
   // Rare (a vertex behind the near plane or outside the guard band): kept out of the hot loop.
-  [[gnu::noinline]] void clipped_triangle(const InstanceState& instance, const std::size_t* i) {
+  [[gnu::noinline]] void clipped_triangle(const InstanceState& instance, VertexIds ids) {
+    const std::size_t* i = ids.v;
     const ScreenMapping& map = mapping_;
     const glm::dvec3 p[3] = {view_position(i[0]), view_position(i[1]), view_position(i[2])};
     const double facing = glm::dot(glm::cross(p[1] - p[0], p[2] - p[0]), -p[0]);
@@ -229,7 +237,7 @@ class ChunkBuilder {
       const std::int64_t area = signed_area(s[0], s[k], s[k + 1]);
       // A piece whose snapped winding disagrees with the triangle's is a snapping sliver.
       if (area == 0 || (area < 0) != seen_ccw) continue;
-      any = emit(s[0], s[k], s[k + 1], area, i, instance.material) || any;
+      any = emit(s[0], s[k], s[k + 1], area, ids, instance.material) || any;
     }
     if (!any) ++culled_;
   }
@@ -240,21 +248,19 @@ class ChunkBuilder {
   // `vertex` and `material` give the attributes, computed only for pieces that get binned.
   // Inlined into the hot loop, so the vertices stay in registers rather than being passed.
   [[gnu::always_inline]] bool emit(ScreenVertex v0, ScreenVertex v1, ScreenVertex v2,
-                                   std::int64_t snapped_area, const std::size_t* vertex,
+                                   std::int64_t snapped_area, const VertexIds& vertex,
                                    std::uint32_t material) {
     if (snapped_area < 0) std::swap(v1, v2);  // make the inside positive
     const std::int32_t min_x = min3(v0.x, v1.x, v2.x), max_x = max3(v0.x, v1.x, v2.x);
     const std::int32_t min_y = min3(v0.y, v1.y, v2.y), max_y = max3(v0.y, v1.y, v2.y);
-    constexpr std::int64_t kHalf = kSubpixel / 2;
+    // Pixel centres inside the snapped bounds, in 32 bits: snapped coordinates stay below 2^23
+    // (see kGuardBandPixels), so nothing here can overflow.
+    constexpr std::int32_t kHalf = kSubpixel / 2;
     TriangleSetup t;  // every field is assigned below
-    t.min_x = static_cast<std::int32_t>(
-        std::max<std::int64_t>(floor_div_subpixel(min_x - kHalf + kSubpixel - 1), 0));
-    t.min_y = static_cast<std::int32_t>(
-        std::max<std::int64_t>(floor_div_subpixel(min_y - kHalf + kSubpixel - 1), 0));
-    t.max_x = static_cast<std::int32_t>(
-        std::min<std::int64_t>(floor_div_subpixel(max_x - kHalf), last_x_));
-    t.max_y = static_cast<std::int32_t>(
-        std::min<std::int64_t>(floor_div_subpixel(max_y - kHalf), last_y_));
+    t.min_x = std::max(floor_div_subpixel(min_x - kHalf + kSubpixel - 1), 0);
+    t.min_y = std::max(floor_div_subpixel(min_y - kHalf + kSubpixel - 1), 0);
+    t.max_x = std::min(floor_div_subpixel(max_x - kHalf), last_x_);
+    t.max_y = std::min(floor_div_subpixel(max_y - kHalf), last_y_);
     if (t.min_x > t.max_x || t.min_y > t.max_y) return false;
     t.narrow = max_x - min_x < 8 * kSubpixel;
 
@@ -316,12 +322,15 @@ class ChunkBuilder {
   static void edge(TriangleSetup& t, int e, ScreenVertex a, ScreenVertex b) {
     constexpr std::int64_t kHalf = kSubpixel / 2;
     const std::int32_t dx = b.x - a.x, dy = b.y - a.y;
-    // Top-left rule (y down, inside positive): left edges go up, top edges go right.
-    const bool top_left = dy < 0 || (dy == 0 && dx > 0);
+    // Top-left rule (y down, inside positive): left edges go up (dy < 0), top edges go right
+    // (dy == 0, dx > 0), i.e. exactly when dy * 2^32 - dx < 0. Its sign bit gives the bias
+    // without a (data-dependent, often mispredicted) branch: 0 on top-left edges, else -1.
+    const std::int64_t order = static_cast<std::int64_t>(dy) * (std::int64_t{1} << 32) - dx;
+    const std::int64_t bias = ~(order >> 63);
     t.step_x[e] = -dy;
     t.step_y[e] = dx;
     t.edge_origin[e] = static_cast<std::int64_t>(-dy) * (kHalf - a.x) +
-                       static_cast<std::int64_t>(dx) * (kHalf - a.y) + (top_left ? 0 : -1);
+                       static_cast<std::int64_t>(dx) * (kHalf - a.y) + bias;
   }
 
   // Room for `more` pairs past pair_count_. scratch_pairs is never shrunk (its size is the
