@@ -170,7 +170,8 @@ class ChunkBuilder {
     glm::dvec3 n = glm::cross(view_position(i[1]) - p0, view_position(i[2]) - p0);
     const double length = glm::length(n);
     n = (length > 0.0 && std::isfinite(length)) ? n / length : glm::dvec3(0, 0, 1);
-    if (glm::dot(n, -p0) < 0.0) n = -n;
+    // dot(n, -p0) < 0, i.e. dot(n, p0) > 0: negating every product negates the rounded sum.
+    if (glm::dot(n, p0) > 0.0) n = -n;
     TriangleAttributes a{};
     a.normal[0] = static_cast<float>(n.x);
     a.normal[1] = static_cast<float>(n.y);
@@ -329,8 +330,11 @@ class ChunkBuilder {
     const std::int64_t bias = ~(order >> 63);
     t.step_x[e] = -dy;
     t.step_y[e] = dx;
-    t.edge_origin[e] = static_cast<std::int64_t>(-dy) * (kHalf - a.x) +
-                       static_cast<std::int64_t>(dx) * (kHalf - a.y) + bias;
+    // -dy * (kHalf - a.x) + dx * (kHalf - a.y), regrouped (exact in 64 bits): the cross term
+    // a.x * b.y - b.x * a.y needs no per-edge differences.
+    t.edge_origin[e] =
+        kHalf * (static_cast<std::int64_t>(dx) - dy) +
+        (static_cast<std::int64_t>(a.x) * b.y - static_cast<std::int64_t>(b.x) * a.y) + bias;
   }
 
   // Room for `more` pairs past pair_count_. scratch_pairs is never shrunk (its size is the
