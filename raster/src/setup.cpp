@@ -281,7 +281,6 @@ class ChunkBuilder {
     t.depth_origin = z0 + t.depth_dx * (0.5 - x0) + t.depth_dy * (0.5 - y0);
 
     const std::size_t local = setup_count_;
-    // min_x, min_y >= 0 and max_x >= min_x here, so the shifts are the divisions by kTileSize.
     const int tx0 = t.min_x / kTileSize, tx1 = t.max_x / kTileSize;
     const int ty0 = t.min_y / kTileSize, ty1 = t.max_y / kTileSize;
     const std::uint32_t id = static_cast<std::uint32_t>(local);
@@ -325,7 +324,7 @@ class ChunkBuilder {
     const std::int32_t dx = b.x - a.x, dy = b.y - a.y;
     // Top-left rule (y down, inside positive): left edges go up (dy < 0), top edges go right
     // (dy == 0, dx > 0), i.e. exactly when dy * 2^32 - dx < 0. Its sign bit gives the bias
-    // without a (data-dependent, often mispredicted) branch: 0 on top-left edges, else -1.
+    // without a data-dependent branch: 0 on top-left edges, else -1.
     const std::int64_t order = static_cast<std::int64_t>(dy) * (std::int64_t{1} << 32) - dx;
     const std::int64_t bias = ~(order >> 63);
     t.step_x[e] = -dy;
