@@ -187,7 +187,8 @@ inline double magnitude(double v) {
 // where `start` was taken (its double rounding is below 2^-33 of those magnitudes) and an
 // absolute term for flush-to-zero.
 inline double depth_upper_bound(double start, double dx, double dy, int cols, int rows) {
-  const double reach = (dx > 0.0 ? dx * cols : 0.0) + (dy > 0.0 ? dy * rows : 0.0);
+  // Selecting the operand, not the product, compiles to maxsd rather than a branch.
+  const double reach = (dx > 0.0 ? dx : 0.0) * cols + (dy > 0.0 ? dy : 0.0) * rows;
   const double size = magnitude(start) + magnitude(dx) * (cols + 16) + magnitude(dy) * (rows + 16);
   return start + reach + size * 0x1p-20 + 0x1p-100;
 }
@@ -268,7 +269,7 @@ inline BlockLanes block_lanes(const TriangleSetup& t, std::uint32_t id) {
   l.depth_step_y = static_cast<float>(t.depth_dy);
   constexpr int kSpan = kBlockSize - 1;
   const double dx = t.depth_dx, dy = t.depth_dy;
-  l.reach = (dx > 0.0 ? dx * kSpan : 0.0) + (dy > 0.0 ? dy * kSpan : 0.0);
+  l.reach = (dx > 0.0 ? dx : 0.0) * kSpan + (dy > 0.0 ? dy : 0.0) * kSpan;
   l.size_dx = magnitude(dx) * (kSpan + 16);
   l.size_dy = magnitude(dy) * (kSpan + 16);
   return l;
