@@ -114,24 +114,27 @@ TEST_CASE("a fan of 1024 slivers around a pixel centre covers every pixel exactl
   }
   Builder b;
   b.add(p, idx);
-  const GBuffer g = render(b.scene, origin_camera(), size, size);
-  int inside = 0;
-  for (int y = 0; y < size; ++y) {
-    for (int x = 0; x < size; ++x) {
-      const double r = std::hypot(x + 0.5 - cx, y + 0.5 - cy);
-      const std::uint16_t f = g.fragments[static_cast<std::size_t>(y) * size + x];
-      INFO("pixel " << x << "," << y);
-      REQUIRE(f <= 1);
-      if (r < radius - 1.0) {
-        REQUIRE(f == 1);
-        ++inside;
+  for (SimdRequest simd : test::available_simd()) {  // the AVX-512 build walks two rows at once
+    const GBuffer g = render(b.scene, origin_camera(), size, size, 2, simd);
+    int inside = 0;
+    for (int y = 0; y < size; ++y) {
+      for (int x = 0; x < size; ++x) {
+        const double r = std::hypot(x + 0.5 - cx, y + 0.5 - cy);
+        const std::uint16_t f = g.fragments[static_cast<std::size_t>(y) * size + x];
+        INFO("pixel " << x << "," << y << " simd " << static_cast<int>(simd));
+        REQUIRE(f <= 1);
+        if (r < radius - 1.0) {
+          REQUIRE(f == 1);
+          ++inside;
+        }
+        if (r > radius + 1.0) REQUIRE(f == 0);
       }
-      if (r > radius + 1.0) REQUIRE(f == 0);
     }
+    REQUIRE(inside > 20000);
+    // The centre vertex sits exactly on a pixel centre: exactly one of the 1024 triangles owns
+    // it.
+    REQUIRE(g.fragments[120 * size + 100] == 1);
   }
-  REQUIRE(inside > 20000);
-  // The centre vertex sits exactly on a pixel centre: exactly one of the 1024 triangles owns it.
-  REQUIRE(g.fragments[120 * size + 100] == 1);
 }
 
 TEST_CASE("a jittered grid and a tessellated sphere have no cracks and no double coverage",
@@ -409,14 +412,17 @@ TEST_CASE("image sizes 1x1, 7x3, 4097x17 and 7680x4320", "[raster]") {
                       {7680, 4320}
 #endif
        }) {
-    const GBuffer g = render(b.scene, cam, w, h);
-    REQUIRE(g.width == w);
-    REQUIRE(g.height == h);
-    const std::size_t centre = static_cast<std::size_t>(h / 2) * w + w / 2;
-    REQUIRE(std::abs(g.depth[centre] - 2.0f) < 1e-5f);
-    for (std::size_t i = 0; i < g.pixel_count(); ++i) {
-      if (g.fragments[i] == 0 || g.depth[i] <= 0.0f)
-        FAIL("pixel " << i << " of " << w << "x" << h << " uncovered");
+    for (SimdRequest simd : test::available_simd()) {
+      const GBuffer g = render(b.scene, cam, w, h, 2, simd);
+      REQUIRE(g.width == w);
+      REQUIRE(g.height == h);
+      const std::size_t centre = static_cast<std::size_t>(h / 2) * w + w / 2;
+      REQUIRE(std::abs(g.depth[centre] - 2.0f) < 1e-5f);
+      for (std::size_t i = 0; i < g.pixel_count(); ++i) {
+        if (g.fragments[i] == 0 || g.depth[i] <= 0.0f)
+          FAIL("pixel " << i << " of " << w << "x" << h << " uncovered, simd "
+                        << static_cast<int>(simd));
+      }
     }
   }
   auto context = test::make_context(1);
