@@ -101,7 +101,9 @@ inline vint lane_row() {
 }
 
 // The lanes of a vector starting at row j whose row lies in [j0, j1] (all of them with one row
-// per vector, where loops never leave [j0, j1]).
+// per vector, where loops never leave [j0, j1]). A row outside a piece's box holds no pixel
+// centre it covers except below the image's last row, in the tile's padding: the mask keeps even
+// the padding of the visibility buffer identical in every build.
 inline vmask rows_within(int j, int j0, int j1) {
   int m = 0;
   for (int r = 0; r < kRowsPerVector; ++r) {
