@@ -500,3 +500,101 @@ TEST_CASE("non-finite vertices are dropped and counted; back faces culled per ma
   // The normal faces the camera.
   REQUIRE(g.normal_z[16 * 32 + 16] > 0.99f);
 }
+
+namespace {
+// Triangles of every kind the setup front end sorts out: ordinary, sub-pixel (zero snapped area),
+// repeated or collinear vertices, a NaN or infinite vertex, crossing the near plane or behind
+// the eye, far outside the guard band, off screen, all in random winding.
+std::pair<std::vector<glm::vec3>, std::vector<std::uint32_t>> hostile_soup(int triangles,
+                                                                           unsigned seed) {
+  std::mt19937 rng(seed);
+  std::uniform_real_distribution<float> u(-1.0f, 1.0f);
+  std::uniform_int_distribution<int> kind(0, 9);
+  std::vector<glm::vec3> p;
+  std::vector<std::uint32_t> idx;
+  for (int t = 0; t < triangles; ++t) {
+    const glm::vec3 c(u(rng) * 3, u(rng) * 3, -4.0f + u(rng) * 3);
+    glm::vec3 v[3];
+    for (glm::vec3& x : v) x = c + glm::vec3(u(rng), u(rng), u(rng)) * 0.5f;
+    switch (kind(rng)) {
+      case 0:
+        v[2] = v[0];
+        break;  // repeated
+      case 1:
+        v[2] = v[0] + (v[1] - v[0]) * 0.5f;
+        break;  // collinear
+      case 2:
+        v[1] = v[0] + glm::vec3(1e-5f, 0, 0), v[2] = v[0] + glm::vec3(0, 1e-5f, 0);
+        break;
+      case 3:
+        v[t % 3].x = t % 2 ? std::nanf("") : INFINITY;
+        break;  // non-finite
+      case 4:
+        v[1].z = 2.0f;
+        break;  // crosses near
+      case 5:
+        v[0].z = v[1].z = v[2].z = 1.0f + std::abs(u(rng));
+        break;  // behind the eye
+      case 6:
+        v[2] = glm::vec3(u(rng) * 1e5f, u(rng) * 1e5f, -1.0f);
+        break;  // past the guard
+      case 7:
+        v[0].x = v[1].x = v[2].x = 40.0f + u(rng);
+        break;  // off screen
+      default:
+        break;  // ordinary
+    }
+    for (const glm::vec3& x : v) {
+      p.push_back(x);
+      idx.push_back(static_cast<std::uint32_t>(p.size() - 1));
+    }
+  }
+  return {p, idx};
+}
+}  // namespace
+
+TEST_CASE(
+    "a hostile triangle soup gives the same buffers and counts on every path and thread count",
+    "[raster][threads]") {
+  Builder b(false);  // material 0 culls back faces
+  Material double_sided;
+  double_sided.double_sided = true;
+  b.scene.materials.push_back(double_sided);
+  const glm::dmat4 mirror = glm::scale(glm::dmat4(1.0), glm::dvec3(-1, 1, 1));
+  // Instance sizes not a multiple of 8 or 16, one straddling chunks (4096 triangles).
+  const struct {
+    int triangles;
+    glm::dmat4 world;
+    int material;
+  } parts[] = {{13, glm::dmat4(1.0), 0}, {5000, glm::dmat4(1.0), 0}, {7, mirror, 0},
+               {3001, mirror, 0},        {2999, glm::dmat4(1.0), 1}, {1, mirror, 1}};
+  unsigned seed = 5;
+  for (const auto& part : parts) {
+    auto [p, idx] = hostile_soup(part.triangles, seed++);
+    b.add(std::move(p), std::move(idx), part.world, part.material);
+  }
+  const Camera cam = origin_camera(0.05, 20.0, 70.0);
+  RasterStats reference_stats;
+  const GBuffer reference =
+      render(b.scene, cam, 301, 203, 1, SimdRequest::kScalar, &reference_stats);
+  REQUIRE(reference_stats.triangles_dropped > 1000);
+  REQUIRE(reference_stats.triangles_culled > 1000);
+  REQUIRE(reference_stats.triangles_rasterized > 1000);
+  for (SimdRequest simd : test::available_simd()) {
+    for (int threads : {1, 2, 3}) {
+      RasterStats stats;
+      const GBuffer g = render(b.scene, cam, 301, 203, threads, simd, &stats);
+      INFO("threads " << threads << " simd " << static_cast<int>(simd));
+      REQUIRE(stats.triangles_rasterized == reference_stats.triangles_rasterized);
+      REQUIRE(stats.triangles_dropped == reference_stats.triangles_dropped);
+      REQUIRE(stats.triangles_culled == reference_stats.triangles_culled);
+      REQUIRE(std::memcmp(g.depth.data(), reference.depth.data(), g.depth.size() * sizeof(float)) ==
+              0);
+      REQUIRE(g.material == reference.material);
+      REQUIRE(g.fragments == reference.fragments);
+      REQUIRE(g.normal_x == reference.normal_x);
+      REQUIRE(g.normal_y == reference.normal_y);
+      REQUIRE(g.normal_z == reference.normal_z);
+    }
+  }
+}
