@@ -317,7 +317,7 @@ inline vfloat load_rows8(const float* p, std::size_t /*stride*/) {
   return load(p);
 }
 // Writes the lanes of `a` selected by `m` into kLanes / 8 rows of 8 floats at p + r * stride;
-// the others keep their values. A blend and a full store: vmaskmovps stores are slow on AMD.
+// the others keep their values. A blend and a full store: the depth test has loaded the row.
 inline void merge_rows8(float* p, std::size_t /*stride*/, vmask m, vfloat a) {
   store(p, select(m, a, load(p)));
 }
