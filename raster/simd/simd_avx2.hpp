@@ -306,12 +306,6 @@ inline void store_rgb24_first(std::uint8_t* p, vint a, int n) {
 inline std::int32_t first_lane(vint a) {
   return _mm256_cvtsi256_si32(a.v);
 }
-// Lane i set where bit i of `m` is.
-inline vmask mask_from_bits(int m) {
-  const __m256i bit = _mm256_setr_epi32(1, 2, 4, 8, 16, 32, 64, 128);
-  const __m256i set = _mm256_and_si256(_mm256_set1_epi32(m), bit);
-  return {_mm256_castsi256_ps(_mm256_cmpeq_epi32(set, bit))};
-}
 // Tile rows in vectors: kLanes / 8 rows of 8 floats, row r at p + r * stride (here one row).
 inline vfloat load_rows8(const float* p, std::size_t /*stride*/) {
   return load(p);

@@ -266,10 +266,6 @@ inline float reduce_min(vfloat a) {
 inline std::int32_t first_lane(vint a) {
   return _mm_cvtsi128_si32(_mm512_castsi512_si128(a.v));
 }
-// Lane i set where bit i of `m` is.
-inline vmask mask_from_bits(int m) {
-  return {static_cast<__mmask16>(m)};
-}
 // Tile rows in vectors: kLanes / 8 = 2 rows of 8 floats, row r at p + r * stride.
 inline vfloat load_rows8(const float* p, std::size_t stride) {
   return {_mm512_insertf32x8(_mm512_castps256_ps512(_mm256_loadu_ps(p)),

@@ -349,12 +349,6 @@ inline void store_rgb24_first(std::uint8_t* p, vint a, int n) {
 inline std::int32_t first_lane(vint a) {
   return a.v[0];
 }
-// Lane i set where bit i of `m` is.
-inline vmask mask_from_bits(int m) {
-  vmask r;
-  SOFTAO_LANES r.v[i] = ((m >> i) & 1) != 0;
-  return r;
-}
 // Tile rows in vectors: kLanes / 8 rows of 8 floats, row r at p + r * stride (here one row).
 inline vfloat load_rows8(const float* p, std::size_t /*stride*/) {
   return load(p);

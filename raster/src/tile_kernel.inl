@@ -100,18 +100,6 @@ inline vint lane_row() {
   return shr_logical(iota_i(), 3);
 }
 
-// The lanes of a vector starting at row j whose row lies in [j0, j1] (all of them with one row
-// per vector, where loops never leave [j0, j1]). A row outside a piece's box holds no pixel
-// centre it covers except below the image's last row, in the tile's padding: the mask keeps even
-// the padding of the visibility buffer identical in every build.
-inline vmask rows_within(int j, int j0, int j1) {
-  int m = 0;
-  for (int r = 0; r < kRowsPerVector; ++r) {
-    if (j + r >= j0 && j + r <= j1) m |= 0xFF << (kBlockSize * r);
-  }
-  return mask_from_bits(m);
-}
-
 // Depth of the lanes of a vector whose first row lies `row` rows below a span's or block's
 // start: base + step_y · (row + lane row) + lane offset, each lane rounding like the one-row
 // evaluation `(base + step_y · row) + lane offset`.
@@ -287,7 +275,7 @@ inline constexpr std::int32_t kInsideEdge = 1 << 30;
 // hidden behind the hierarchical Z are skipped.
 template <bool kCountFragments>
 inline void raster_block(const TriangleSetup& t, const BlockLanes& lanes, const std::int64_t* at,
-                         const BlockEdges& edges, int bx, int by, int x0, int x1, int y0, int y1,
+                         const BlockEdges& edges, int bx, int by, int x0, int x1,
                          const TileView& view, TileHiZ& hiz) {
   const double depth_block = t.depth_origin + t.depth_dx * bx + t.depth_dy * by;
   const int block = hiz_index(bx - hiz.tile_x0, by - hiz.tile_y0);
@@ -311,27 +299,20 @@ inline void raster_block(const TriangleSetup& t, const BlockLanes& lanes, const 
   const vint lane_x = lane_column() + splat_i(bx);
   const vmask in_x = (lane_x > splat_i(x0 - 1)) & (lane_x < splat_i(x1 + 1));
 
-  // Only the block's rows inside the triangle's (tile-clamped) bounding box, from the vector
-  // holding row j0.
-  const int j0 = y0 > by ? y0 - by : 0;
-  const int j1 = y1 < by + kBlockSize - 1 ? y1 - by : kBlockSize - 1;
-  const int j_first = j0 - j0 % kRowsPerVector;
-  if (j_first > 0) {
-    for (int e = 0; e < 3; ++e)
-      edge_row[e] = edge_row[e] + lanes.edge_dy[e] * splat_i(j_first / kRowsPerVector);
-  }
-  // No branch on coverage per row: most rows of a block that no edge rejects are covered, and
-  // merging an empty mask changes nothing. The row pointers are locals: the vector stores may
-  // alias anything, so fields read through `view` would be reloaded every row.
+  // All eight rows, a fixed trip count: rows outside the piece's box hold no pixel centre it
+  // covers (its box is that of its vertices), except below the image's last row, in the tile's
+  // padding, which no output reads. No branch on coverage per row either: most rows of a block
+  // that no edge rejects are covered, and merging an empty mask changes nothing. The row
+  // pointers are locals: the vector stores may alias anything, so fields read through `view`
+  // would be reloaded every row.
   const std::size_t stride = view.stride, row_step = stride * kRowsPerVector;
-  std::size_t offset = view.at(bx, by + j_first);
+  std::size_t offset = view.at(bx, by);
   float* depth_ptr = view.inv_w + offset;
   float* id_ptr = reinterpret_cast<float*>(view.ids) + offset;
   int written = 0;
-  for (int j = j_first; j <= j1; j += kRowsPerVector) {
+  for (int j = 0; j < kBlockSize; j += kRowsPerVector) {
     // Inside every edge <=> the three values' OR is not negative.
     vmask covered = in_x & ge_zero(edge_row[0] | edge_row[1] | edge_row[2]);
-    if constexpr (kRowsPerVector > 1) covered = covered & rows_within(j, j0, j1);
     if constexpr (kCountFragments) count_fragments(view, offset, covered);
     const vfloat depth = rows_depth(depth_base, lanes.depth_step_y, j, lanes.depth_lanes);
     const vmask pass = covered & (depth > load_rows8(depth_ptr, stride));
@@ -352,7 +333,8 @@ inline void raster_block(const TriangleSetup& t, const BlockLanes& lanes, const 
 template <bool kCountFragments>
 inline void raster_span_rows(const TriangleSetup& t, int span_x, int x0, int x1, int y0, int y1,
                              std::uint32_t id, const TileView& view, TileHiZ& hiz) {
-  // Rows are walked in vectors from an aligned row, so a vector's rows share a block row.
+  // Rows are walked in vectors from an aligned row, so a vector's rows share a block row. A row
+  // of the first or last vector outside [y0, y1] covers nothing, as in raster_block.
   const int y_first = y0 - (y0 - hiz.tile_y0) % kRowsPerVector;
   const vint column = lane_column();
   vint edge[3];
@@ -383,7 +365,6 @@ inline void raster_span_rows(const TriangleSetup& t, int span_x, int x0, int x1,
   float* id_ptr = reinterpret_cast<float*>(view.ids) + offset;
   for (int y = y_first; y <= y1; y += kRowsPerVector) {
     vmask covered = in_x & ge_zero(edge[0] | edge[1] | edge[2]);
-    if constexpr (kRowsPerVector > 1) covered = covered & rows_within(y, y0, y1);
     if constexpr (kCountFragments) count_fragments(view, offset, covered);
     const vfloat depth = rows_depth(depth_base, depth_step_y, y - y0, depth_lanes);
     const vmask pass = covered & (depth > load_rows8(depth_ptr, stride));
@@ -418,7 +399,7 @@ inline void raster_blocks(const TriangleSetup& t, int x0, int x1, int y0, int y1
     std::int64_t at[3] = {edges.at[0], edges.at[1], edges.at[2]};
     for (int bx = bx0; bx <= x1; bx += kBlockSize) {
       if (!block_rejected(at, edges))
-        raster_block<kCountFragments>(t, lanes, at, edges, bx, by, x0, x1, y0, y1, view, hiz);
+        raster_block<kCountFragments>(t, lanes, at, edges, bx, by, x0, x1, view, hiz);
       for (int e = 0; e < 3; ++e) at[e] += edges.block_dx[e];
     }
     for (int e = 0; e < 3; ++e) edges.at[e] += edges.block_dy[e];
