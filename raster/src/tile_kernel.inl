@@ -176,19 +176,28 @@ inline double magnitude(double v) {
 // few operations at 2^-24 each), with slack for the kernel starting up to 16 pixels away from
 // where `start` was taken (its double rounding is below 2^-33 of those magnitudes) and an
 // absolute term for flush-to-zero.
-inline double depth_upper_bound(double start, double dx, double dy, int cols, int rows) {
-  // Selecting the operand, not the product, compiles to maxsd rather than a branch.
-  const double reach = (dx > 0.0 ? dx : 0.0) * cols + (dy > 0.0 ? dy : 0.0) * rows;
-  const double size = magnitude(start) + magnitude(dx) * (cols + 16) + magnitude(dy) * (rows + 16);
-  return start + reach + size * 0x1p-20 + 0x1p-100;
-}
+// Its terms that do not depend on `start` are kept, so the blocks of one piece compute them once.
+struct DepthBound {
+  double reach = 0.0;                   // the plane's largest rise over the region
+  double size_dx = 0.0, size_dy = 0.0;  // the slopes' magnitudes over the region plus the slack
+  DepthBound() = default;
+  DepthBound(double dx, double dy, int cols, int rows)
+      // Selecting the operand, not the product, compiles to maxsd rather than a branch.
+      : reach((dx > 0.0 ? dx : 0.0) * cols + (dy > 0.0 ? dy : 0.0) * rows),
+        size_dx(magnitude(dx) * (cols + 16)),
+        size_dy(magnitude(dy) * (rows + 16)) {}
+  double at(double start) const {
+    const double size = magnitude(start) + size_dx + size_dy;
+    return start + reach + size * 0x1p-20 + 0x1p-100;
+  }
+};
 
 // True when the triangle's pixels [x0, x1] × [y0, y1] (tile-clamped) all lie in blocks whose
 // stored depth is provably at least every depth it computes there.
 inline bool hiz_occluded(TileHiZ& hiz, const TileView& view, const TriangleSetup& t, int x0, int y0,
                          int x1, int y1) {
   const double start = t.depth_origin + t.depth_dx * x0 + t.depth_dy * y0;
-  const double bound = depth_upper_bound(start, t.depth_dx, t.depth_dy, x1 - x0, y1 - y0);
+  const double bound = DepthBound(t.depth_dx, t.depth_dy, x1 - x0, y1 - y0).at(start);
   const int bx0 = block_of(x0 - hiz.tile_x0), bx1 = block_of(x1 - hiz.tile_x0);
   const int by0 = block_of(y0 - hiz.tile_y0), by1 = block_of(y1 - hiz.tile_y0);
   for (int by = by0; by <= by1; ++by) {
@@ -240,9 +249,7 @@ struct BlockLanes {
   vfloat depth_lanes;   // per lane: column · depth_dx
   vfloat id_lanes;
   float depth_step_y = 0.0f;
-  // depth_upper_bound(start, dx, dy, 7, 7) = ((start + reach) + size(start) · 2^-20) + 2^-100
-  // with size(start) = (|start| + size_dx) + size_dy, in its order of operations.
-  double reach = 0.0, size_dx = 0.0, size_dy = 0.0;
+  DepthBound bound;  // over one block
 };
 
 inline BlockLanes block_lanes(const TriangleSetup& t, std::uint32_t id) {
@@ -257,11 +264,7 @@ inline BlockLanes block_lanes(const TriangleSetup& t, std::uint32_t id) {
   l.depth_lanes = to_float(column) * splat(static_cast<float>(t.depth_dx));
   l.id_lanes = bitcast_f(splat_i(static_cast<std::int32_t>(id)));
   l.depth_step_y = static_cast<float>(t.depth_dy);
-  constexpr int kSpan = kBlockSize - 1;
-  const double dx = t.depth_dx, dy = t.depth_dy;
-  l.reach = (dx > 0.0 ? dx : 0.0) * kSpan + (dy > 0.0 ? dy : 0.0) * kSpan;
-  l.size_dx = magnitude(dx) * (kSpan + 16);
-  l.size_dy = magnitude(dy) * (kSpan + 16);
+  l.bound = DepthBound(t.depth_dx, t.depth_dy, kBlockSize - 1, kBlockSize - 1);
   return l;
 }
 
@@ -279,12 +282,9 @@ inline void raster_block(const TriangleSetup& t, const BlockLanes& lanes, const 
                          const TileView& view, TileHiZ& hiz) {
   const double depth_block = t.depth_origin + t.depth_dx * bx + t.depth_dy * by;
   const int block = hiz_index(bx - hiz.tile_x0, by - hiz.tile_y0);
-  // The hierarchical Z first: a hidden block then costs no int32 edge set-up. The bound is
-  // depth_upper_bound's, with its per-triangle terms from `lanes`.
+  // The hierarchical Z first: a hidden block then costs no int32 edge set-up.
   if constexpr (!kCountFragments) {
-    const double size = (magnitude(depth_block) + lanes.size_dx) + lanes.size_dy;
-    const double bound = depth_block + lanes.reach + size * 0x1p-20 + 0x1p-100;
-    if (bound <= static_cast<double>(hiz_block(hiz, view, block))) return;
+    if (lanes.bound.at(depth_block) <= static_cast<double>(hiz_block(hiz, view, block))) return;
   }
   vint edge_row[3];
   for (int e = 0; e < 3; ++e) {
