@@ -405,7 +405,7 @@ namespace {
 // The crease scene with broken depth sprinkled in: NaN, +-Inf, negative, denormal-tiny.
 Scene broken_scene(const Projection& p) {
   Scene scene = corner_scene(p, true);
-  std::vector<float>& depth = scene.gbuffer.depth;
+  Plane<float>& depth = scene.gbuffer.depth;
   const float nan = std::numeric_limits<float>::quiet_NaN();
   const float inf = std::numeric_limits<float>::infinity();
   const float specials[] = {nan, inf, -inf, -1.0f, 1e-30f, 1e30f, 0.0f};

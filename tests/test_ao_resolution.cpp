@@ -25,6 +25,8 @@
 namespace softao {
 namespace {
 
+using test::same_bits;
+
 constexpr AoResolution kReduced[] = {AoResolution::kHalf, AoResolution::kQuarter};
 
 // A double-sided quad p0 p1 p2 p3 (in order around its edge) as two triangles of one mesh.
@@ -285,12 +287,6 @@ GBuffer brute_force_downsample(const GBuffer& full, int factor) {
     }
   }
   return r;
-}
-
-// Bit patterns, so NaN normals compare equal to themselves.
-bool same_bits(const std::vector<float>& a, const std::vector<float>& b) {
-  return a.size() == b.size() &&
-         (a.empty() || std::memcmp(a.data(), b.data(), a.size() * sizeof(float)) == 0);
 }
 
 // The same reduced G-buffer, bit for bit: size, depth and the three normal planes.

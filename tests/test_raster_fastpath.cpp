@@ -8,6 +8,7 @@
 #include <cmath>
 #include <cstring>
 #include <random>
+#include <span>
 
 #include "softao/rasterizer.hpp"
 #include "softao/shade.hpp"
@@ -15,6 +16,7 @@
 
 using namespace softao;
 using softao::test::origin_camera;
+using softao::test::same_bits;
 
 namespace {
 
@@ -31,10 +33,6 @@ GBuffer render(const Scene& scene, const Camera& camera, int w, int h, int threa
   INFO(status.message());
   REQUIRE(status.ok());
   return g;
-}
-
-bool same_bits(const std::vector<float>& a, const std::vector<float>& b) {
-  return a.size() == b.size() && std::memcmp(a.data(), b.data(), a.size() * sizeof(float)) == 0;
 }
 
 void require_identical(const GBuffer& a, const GBuffer& b) {

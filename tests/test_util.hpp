@@ -1,6 +1,7 @@
 // Shared helpers for the softao tests.
 #pragma once
 #include <memory>
+#include <span>
 #include <string>
 #include <vector>
 
@@ -27,6 +28,8 @@ std::string base64(const std::vector<unsigned char>& bytes);
 // A fresh path under the build tree's test scratch folder.
 std::string temp_path(const std::string& name);
 bool file_exists(const std::string& path);
+// Same size and the same bit patterns (so NaNs compare equal to themselves).
+bool same_bits(std::span<const float> a, std::span<const float> b);
 
 // Exit status and captured output of one run of a command line.
 struct CommandRun {

@@ -402,7 +402,7 @@ Status make_reference(const SweepOptions& options, const LoadedScene& loaded,
     return Status::error("reference: " + s.message());
   }
   out.ao = result.ao;
-  out.depth = result.gbuffer.depth;
+  out.depth.assign(result.gbuffer.depth.begin(), result.gbuffer.depth.end());
   if (Status s = write_pfm(ao_path, out.ao.data(), base.width, base.height, 1); !s) return s;
   if (Status s = write_pfm(depth_path, out.depth.data(), base.width, base.height, 1); !s) return s;
   return write_text_file(stem + ".txt", key);

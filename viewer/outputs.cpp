@@ -101,7 +101,7 @@ std::string temporary_sibling(const std::string& path) {
 
 }  // namespace
 
-std::vector<std::uint8_t> depth_to_gray8(const std::vector<float>& depth) {
+std::vector<std::uint8_t> depth_to_gray8(std::span<const float> depth) {
   float nearest = std::numeric_limits<float>::infinity();
   float farthest = 0.0f;
   for (const float d : depth) {
@@ -121,7 +121,7 @@ std::vector<std::uint8_t> depth_to_gray8(const std::vector<float>& depth) {
   return gray;
 }
 
-std::vector<std::uint8_t> ao_to_gray8(const std::vector<float>& ao) {
+std::vector<std::uint8_t> ao_to_gray8(std::span<const float> ao) {
   std::vector<std::uint8_t> gray(ao.size());
   std::transform(ao.begin(), ao.end(), gray.begin(),
                  [](float a) { return to_byte(std::isfinite(a) ? a : 0.0f); });

@@ -5,6 +5,7 @@
 // run leaves nothing behind.
 #pragma once
 #include <cstdint>
+#include <span>
 #include <string>
 #include <vector>
 
@@ -16,9 +17,9 @@ namespace softao::cli {
 
 // --depth-out .png: 255 at the nearest visible depth falling linearly to 26 at the farthest,
 // background 0 (black).
-std::vector<std::uint8_t> depth_to_gray8(const std::vector<float>& depth);
+std::vector<std::uint8_t> depth_to_gray8(std::span<const float> depth);
 // --ao-out .png: round(255 × clamp(k_A, 0, 1)).
-std::vector<std::uint8_t> ao_to_gray8(const std::vector<float>& ao);
+std::vector<std::uint8_t> ao_to_gray8(std::span<const float> ao);
 // --normal-out .png: round(255 × (n·0.5 + 0.5)) per channel, background (0, 0, 0).
 std::vector<std::uint8_t> normals_to_rgb8(const GBuffer& gbuffer);
 // --normal-out .pfm: interleaved x, y, z.

@@ -28,7 +28,7 @@ Status check_settings(const UnsharpSettings& s) {
   return ao_detail::check_non_negative(kPass, "strength", s.strength);
 }
 
-float median_foreground_depth(const std::vector<float>& depth) {
+float median_foreground_depth(const Plane<float>& depth) {
   std::vector<float> foreground;
   foreground.reserve(depth.size());
   for (float z : depth) {
@@ -73,7 +73,7 @@ Status compute_unsharp(Context& context, const GBuffer& gbuffer, const Projectio
     return static_cast<std::size_t>(y) * static_cast<std::size_t>(width) +
            static_cast<std::size_t>(x);
   };
-  const std::vector<float>& depth = gbuffer.depth;
+  const Plane<float>& depth = gbuffer.depth;
   const std::size_t n = gbuffer.pixel_count();
   // m D and m as planes, so both passes are branch-free multiply-adds.
   std::vector<float> masked_depth(n), mask(n);

@@ -208,9 +208,8 @@ inline vint bitcast_i(vfloat a) {
   return {_mm512_castps_si512(a.v)};
 }
 
-// base[idx] for active lanes, 0 for inactive ones (inactive indices are never read).
-// A non-temporal store (no read-for-ownership); `p` must be 16-byte aligned, which is all
-// std::vector's allocator guarantees, so it is four 128-bit streams.
+// A non-temporal store (no read-for-ownership); `p` must be 16-byte aligned (all that
+// std::allocator guarantees), so it is four 128-bit streams.
 inline void stream(float* p, vfloat a) {
   _mm_stream_ps(p, _mm512_castps512_ps128(a.v));
   _mm_stream_ps(p + 4, _mm512_extractf32x4_ps(a.v, 1));

@@ -283,7 +283,6 @@ inline vint bitcast_i(vfloat a) {
   return r;
 }
 
-// base[idx] for active lanes, 0 for inactive ones (inactive indices are never read).
 // A store that need not keep the line in cache (a plain store here); `p` is 16-byte aligned.
 inline void stream(float* p, vfloat a) {
   store(p, a);

@@ -429,7 +429,7 @@ inline void fetch_attributes(const FlatAttributes& attributes, vint id, vmask dr
 // Linear depth = 1 / (1/w), face normals and material ids for one tile, read from `view` (null:
 // nothing was drawn into the tile); background gets 0 (and kNoMaterial). Output rows are tight
 // (stride = width): the last group of a row is stored masked, since the next row's pixels may
-// belong to another thread's tile.
+// belong to another thread's tile. Ends with a store fence: other threads read the normals next.
 inline void resolve_tile(const TileView* view, const RasterTargets& targets,
                          const FlatAttributes& attributes, int tx, int ty,
                          const ResolveOutputs& out) {
@@ -439,32 +439,54 @@ inline void resolve_tile(const TileView* view, const RasterTargets& targets,
   const int y1 = y0 + kTileSize < targets.height ? y0 + kTileSize : targets.height;
   const vint background = splat_i(static_cast<std::int32_t>(kBackgroundId));
   const vint no_material = splat_i(0xFFFF);
-  const bool want_attributes = out.normal_x != nullptr || out.material != nullptr;
+  // Locals, not `out`'s fields: the stores may alias them, so GCC would reload them per group.
+  float* const depth = out.depth;
+  float* const normal_x = out.normal_x;
+  float* const normal_y = out.normal_y;
+  float* const normal_z = out.normal_z;
+  std::uint16_t* const material = out.material;
+  const bool want_attributes = normal_x != nullptr || material != nullptr;
   for (int y = y0; y < y1; ++y) {
     const std::size_t dst = static_cast<std::size_t>(y) * width;
     for (int x = x0; x < x1; x += kLanes) {
-      const vmask lanes = mask_first(x1 - x);
       const std::size_t src = view != nullptr ? view->at(x, y) : 0;
       const vint id = view != nullptr
                           ? load_i(reinterpret_cast<const std::int32_t*>(view->ids + src))
                           : background;
       const vmask drawn = !(id == background);
       const vfloat inv_w = view != nullptr ? load(view->inv_w + src) : splat(1.0f);
-      store_masked(out.depth + dst + x, lanes, select(drawn, splat(1.0f) / inv_w, splat(0.0f)));
+      const vfloat linear = select(drawn, splat(1.0f) / inv_w, splat(0.0f));
+      const vmask lanes = mask_first(x1 - x);
+      store_masked(depth + dst + x, lanes, linear);
       if (!want_attributes) continue;
       vfloat a[4];
       fetch_attributes(attributes, id, drawn, a);
-      if (out.normal_x != nullptr) {
-        store_masked(out.normal_x + dst + x, lanes, a[0]);
-        store_masked(out.normal_y + dst + x, lanes, a[1]);
-        store_masked(out.normal_z + dst + x, lanes, a[2]);
+      if (normal_x != nullptr) {
+        float* const nx = normal_x + dst + x;
+        float* const ny = normal_y + dst + x;
+        float* const nz = normal_z + dst + x;
+        // The next pass reads normals once, in order, so whole groups skip the read-for-ownership
+        // with non-temporal stores: 24 MB at 1080p, −30% raster time there (NOTES). Depth stays
+        // cached: HBAO gathers it at random right after.
+        const auto address_bits = reinterpret_cast<std::uintptr_t>(nx) |
+                                  reinterpret_cast<std::uintptr_t>(ny) |
+                                  reinterpret_cast<std::uintptr_t>(nz);
+        if (x + kLanes <= x1 && (address_bits & 15) == 0) {
+          stream(nx, a[0]);
+          stream(ny, a[1]);
+          stream(nz, a[2]);
+        } else {
+          store_masked(nx, lanes, a[0]);
+          store_masked(ny, lanes, a[1]);
+          store_masked(nz, lanes, a[2]);
+        }
       }
-      if (out.material != nullptr) {
-        store_u16_first(out.material + dst + x, select(drawn, bitcast_i(a[3]), no_material),
-                        x1 - x);
+      if (material != nullptr) {
+        store_u16_first(material + dst + x, select(drawn, bitcast_i(a[3]), no_material), x1 - x);
       }
     }
   }
+  stream_fence();
 }
 
 // ---- reduced resolve ----------------------------------------------------------------------

@@ -4,7 +4,9 @@
 // channels below are resolved from it afterwards, and only those requested. Layout: planar
 // (structure of arrays), row-major, top row first, stride = width.
 #pragma once
+#include <cstddef>
 #include <cstdint>
+#include <new>
 #include <vector>
 
 #include <glm/glm.hpp>
@@ -12,6 +14,27 @@
 namespace softao {
 
 inline constexpr std::uint16_t kNoMaterial = 0xFFFF;  // material id of background pixels
+
+// Allocator of the G-buffer planes: 64-byte (cache-line) aligned storage, so a row segment that
+// starts on a multiple of 16 floats starts a cache line. The resolve writes normals with
+// non-temporal stores, which cost least in whole lines; std::allocator gives only 16 bytes.
+template <class T>
+struct CacheLineAllocator {
+  using value_type = T;
+  static constexpr std::align_val_t kAlignment{64};
+  CacheLineAllocator() = default;
+  template <class U>
+  constexpr CacheLineAllocator(const CacheLineAllocator<U>& /*other*/) noexcept {}
+  T* allocate(std::size_t n) { return static_cast<T*>(::operator new(n * sizeof(T), kAlignment)); }
+  void deallocate(T* p, std::size_t /*n*/) noexcept { ::operator delete(p, kAlignment); }
+  template <class U>
+  bool operator==(const CacheLineAllocator<U>& /*other*/) const noexcept {
+    return true;
+  }
+};
+// One plane of a G-buffer: a std::vector with cache-line aligned storage.
+template <class T>
+using Plane = std::vector<T, CacheLineAllocator<T>>;
 
 // Which derived channels to resolve. Depth is always there.
 struct GBufferChannels {
@@ -34,13 +57,13 @@ struct GBuffer {
   int width = 0;
   int height = 0;
   // Positive linear view depth (distance along -Z); 0 for background pixels.
-  std::vector<float> depth;
+  Plane<float> depth;
   // View-space unit face normal, planar x / y / z; (0,0,0) for background. Empty unless resolved.
-  std::vector<float> normal_x, normal_y, normal_z;
+  Plane<float> normal_x, normal_y, normal_z;
   // Material index per pixel, kNoMaterial for background. Empty unless resolved.
-  std::vector<std::uint16_t> material;
+  Plane<std::uint16_t> material;
   // Fragments per pixel (saturating at 65535). Empty unless requested.
-  std::vector<std::uint16_t> fragments;
+  Plane<std::uint16_t> fragments;
 
   std::size_t pixel_count() const { return static_cast<std::size_t>(width) * height; }
   bool has_normals() const { return normal_x.size() == pixel_count() && pixel_count() > 0; }
