@@ -426,6 +426,28 @@ inline void fetch_attributes(const FlatAttributes& attributes, vint id, vmask dr
   gather_records4(records, id, drawn, out);
 }
 
+// Stores a group of full-resolution normals, which the next reader takes once, in order (the AO
+// pass, at the centre pixel): whole 16-byte aligned groups skip the read-for-ownership with
+// non-temporal stores (24 MB at 1080p: -30% raster time there, NOTES), others are stored masked.
+// Depth is never streamed (HBAO gathers it at random right after), nor are the reduced planes
+// (their tile rows are two lines; streaming them measured slower). Callers end with
+// stream_fence().
+inline void store_normals(float* nx, float* ny, float* nz, vmask lanes, bool whole,
+                          const vfloat a[3]) {
+  const auto address_bits = reinterpret_cast<std::uintptr_t>(nx) |
+                            reinterpret_cast<std::uintptr_t>(ny) |
+                            reinterpret_cast<std::uintptr_t>(nz);
+  if (whole && (address_bits & 15) == 0) {
+    stream(nx, a[0]);
+    stream(ny, a[1]);
+    stream(nz, a[2]);
+  } else {
+    store_masked(nx, lanes, a[0]);
+    store_masked(ny, lanes, a[1]);
+    store_masked(nz, lanes, a[2]);
+  }
+}
+
 // Linear depth = 1 / (1/w), face normals and material ids for one tile, read from `view` (null:
 // nothing was drawn into the tile); background gets 0 (and kNoMaterial). Output rows are tight
 // (stride = width): the last group of a row is stored masked, since the next row's pixels may
@@ -462,24 +484,8 @@ inline void resolve_tile(const TileView* view, const RasterTargets& targets,
       vfloat a[4];
       fetch_attributes(attributes, id, drawn, a);
       if (normal_x != nullptr) {
-        float* const nx = normal_x + dst + x;
-        float* const ny = normal_y + dst + x;
-        float* const nz = normal_z + dst + x;
-        // The next pass reads normals once, in order, so whole groups skip the read-for-ownership
-        // with non-temporal stores: 24 MB at 1080p, −30% raster time there (NOTES). Depth stays
-        // cached: HBAO gathers it at random right after.
-        const auto address_bits = reinterpret_cast<std::uintptr_t>(nx) |
-                                  reinterpret_cast<std::uintptr_t>(ny) |
-                                  reinterpret_cast<std::uintptr_t>(nz);
-        if (x + kLanes <= x1 && (address_bits & 15) == 0) {
-          stream(nx, a[0]);
-          stream(ny, a[1]);
-          stream(nz, a[2]);
-        } else {
-          store_masked(nx, lanes, a[0]);
-          store_masked(ny, lanes, a[1]);
-          store_masked(nz, lanes, a[2]);
-        }
+        store_normals(normal_x + dst + x, normal_y + dst + x, normal_z + dst + x, lanes,
+                      x + kLanes <= x1, a);
       }
       if (material != nullptr) {
         store_u16_first(material + dst + x, select(drawn, bitcast_i(a[3]), no_material), x1 - x);
