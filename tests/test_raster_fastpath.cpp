@@ -127,6 +127,33 @@ TEST_CASE("hierarchical Z leaves every buffer bit-identical to rasterizing witho
   }
 }
 
+TEST_CASE("a depth-only frame skips the attributes and keeps the same depth", "[raster]") {
+  const Soup soup = layered_soup(9);
+  const Camera cam = origin_camera(0.5, 20.0, 60.0);
+  const GBuffer full = render(soup.scene, cam, 257, 131, 2, SimdRequest::kScalar, false);
+  for (SimdRequest simd : test::available_simd()) {
+    INFO("simd " << static_cast<int>(simd));
+    auto context = test::make_context(2, simd);
+    Rasterizer rasterizer(*context);
+    GBufferChannels depth_only;
+    depth_only.visibility = false;  // nothing reads the pieces' normals or materials
+    GBuffer g;
+    RasterStats stats;
+    REQUIRE(rasterizer.render(soup.scene, cam, 257, 131, depth_only, g, stats).ok());
+    REQUIRE(same_bits(g.depth, full.depth));
+    REQUIRE_FALSE(g.has_normals());
+    REQUIRE(g.material.empty());
+    // Without the visibility buffer there is nothing to reduce from, so normals cannot come back.
+    GBuffer reduced;
+    REQUIRE_FALSE(rasterizer.resolve_reduced(2, true, reduced).ok());
+    // The same rasterizer with normals again: they are resolved, as in a fresh one.
+    GBufferChannels with_normals;
+    with_normals.normals = with_normals.materials = true;
+    REQUIRE(rasterizer.render(soup.scene, cam, 257, 131, with_normals, g, stats).ok());
+    require_identical(g, full);
+  }
+}
+
 TEST_CASE("resolved normals and materials are those of the triangle at each pixel", "[raster]") {
   // Strips 1 to 5 pixels wide with edges between pixel centres, each a tilted quad of its own
   // material, some left out: 8-pixel groups mix triangles and background in every pattern.

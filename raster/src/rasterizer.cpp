@@ -317,6 +317,8 @@ Status Rasterizer::render(const Scene& scene, const Camera& camera, int width, i
   frame.height = height;
   frame.tiles_x = t.tiles_x;
   frame.tiles_y = t.tiles_y;
+  frame.attributes = channels.normals || channels.materials || channels.visibility ||
+                     (channels.reduced_factor > 1 && channels.reduced_normals);
   const std::size_t triangles = stats.triangles_in;
   const std::size_t chunk_count = (triangles + kChunkTriangles - 1) / kChunkTriangles;
   im.chunks.resize(chunk_count);
@@ -337,19 +339,20 @@ Status Rasterizer::render(const Scene& scene, const Camera& camera, int width, i
     return Status::error("scene: more than 2^31 triangle pieces survive clipping");
   // Attributes become one dense record per piece, indexed by global id, for the resolve.
   FlatAttributes& fa = im.attributes;
-  fa.records.resize(FlatAttributes::kRecord * ids);
-  im.context.pool().parallel_for(chunk_count, [&](std::size_t c, int) {
-    const Chunk& chunk = im.chunks[c];
-    float* record = fa.records.data() + FlatAttributes::kRecord * chunk.first_id;
-    for (const TriangleAttributes& a : chunk.attributes) {
-      const auto material = static_cast<std::int32_t>(a.material);
-      record[0] = a.normal[0];
-      record[1] = a.normal[1];
-      record[2] = a.normal[2];
-      std::memcpy(&record[3], &material, sizeof material);
-      record += FlatAttributes::kRecord;
-    }
-  });
+  fa.records.resize(frame.attributes ? FlatAttributes::kRecord * ids : 0);
+  if (frame.attributes)
+    im.context.pool().parallel_for(chunk_count, [&](std::size_t c, int) {
+      const Chunk& chunk = im.chunks[c];
+      float* record = fa.records.data() + FlatAttributes::kRecord * chunk.first_id;
+      for (const TriangleAttributes& a : chunk.attributes) {
+        const auto material = static_cast<std::int32_t>(a.material);
+        record[0] = a.normal[0];
+        record[1] = a.normal[1];
+        record[2] = a.normal[2];
+        std::memcpy(&record[3], &material, sizeof material);
+        record += FlatAttributes::kRecord;
+      }
+    });
   stats.bin_ms = elapsed_ms(start);
 
   start = std::chrono::steady_clock::now();

@@ -95,6 +95,7 @@ class ChunkBuilder {
         last_x_(frame.width - 1),
         last_y_(frame.height - 1),
         tiles_x_(frame.tiles_x),
+        attributes_(frame.attributes),
         setups_(chunk.setups.data()),
         setup_capacity_(chunk.setups.size()),
         pairs_(chunk.scratch_pairs.data()),
@@ -246,7 +247,8 @@ class ChunkBuilder {
   // Edge functions, depth plane, bounding box and bins of one piece. Returns false when it covers
   // no pixel centre's bounding box inside the image.
   // `snapped_area` is the caller's signed_area(v0, v1, v2), passed in rather than recomputed.
-  // `vertex` and `material` give the attributes, computed only for pieces that get binned.
+  // `vertex` and `material` give the attributes, computed only for pieces that get binned, and
+  // only in frames that read them.
   // Inlined into the hot loop, so the vertices stay in registers rather than being passed.
   [[gnu::always_inline]] bool emit(ScreenVertex v0, ScreenVertex v1, ScreenVertex v2,
                                    std::int64_t snapped_area, const VertexIds& vertex,
@@ -305,7 +307,7 @@ class ChunkBuilder {
     if (local == setup_capacity_) grow_setups();
     store_streaming(setups_ + local, t);
     setup_count_ = local + 1;
-    chunk_.attributes.push_back(make_attributes(vertex, material));
+    if (attributes_) chunk_.attributes.push_back(make_attributes(vertex, material));
     return true;
   }
 
@@ -378,6 +380,7 @@ class ChunkBuilder {
   const std::int32_t* const outcode_;
   const std::int32_t last_x_, last_y_;  // the image's last pixel column and row
   const int tiles_x_;
+  const bool attributes_;
   // The chunk's setups: [0, setup_count_) written, setup_capacity_ = setups.size().
   TriangleSetup* setups_;
   std::size_t setup_capacity_;

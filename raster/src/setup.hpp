@@ -24,6 +24,9 @@ struct SetupFrame {
   ScreenMapping mapping;
   int width = 0, height = 0;
   int tiles_x = 0, tiles_y = 0;
+  // Whether anything reads the pieces' face normals and materials this frame (a resolved
+  // channel, or the visibility buffer kept for Rasterizer::resolve_reduced); false skips them.
+  bool attributes = true;
 };
 
 // Sets up triangles [first, first + count) of the global order into `chunk` and bins them.
