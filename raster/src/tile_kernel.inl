@@ -287,13 +287,15 @@ inline void raster_block(const TriangleSetup& t, const BlockLanes& lanes, const 
     if (lanes.bound.at(depth_block) <= static_cast<double>(hiz_block(hiz, view, block))) return;
   }
   vint edge_row[3];
+  bool whole = true;  // every edge covers the whole block
   for (int e = 0; e < 3; ++e) {
     // inside <=> edge + bias >= 0 <=> floor((edge + bias) / 256) + i*step_x + j*step_y >= 0,
     // exactly, because the remainder lies in [0, 256).
-    edge_row[e] =
-        at[e] + edges.inside_min[e] >= 0
-            ? splat_i(kInsideEdge)
-            : splat_i(static_cast<std::int32_t>(floor_div_subpixel(at[e]))) + lanes.edge_offset[e];
+    const bool inside = at[e] + edges.inside_min[e] >= 0;
+    whole = whole && inside;
+    edge_row[e] = inside ? splat_i(kInsideEdge)
+                         : splat_i(static_cast<std::int32_t>(floor_div_subpixel(at[e]))) +
+                               lanes.edge_offset[e];
   }
   const float depth_base = static_cast<float>(depth_block);
   const vint lane_x = lane_column() + splat_i(bx);
@@ -304,26 +306,34 @@ inline void raster_block(const TriangleSetup& t, const BlockLanes& lanes, const 
   // padding, which no output reads. No branch on coverage per row either: most rows of a block
   // that no edge rejects are covered, and merging an empty mask changes nothing. The row
   // pointers are locals: the vector stores may alias anything, so fields read through `view`
-  // would be reloaded every row.
-  const std::size_t stride = view.stride, row_step = stride * kRowsPerVector;
-  std::size_t offset = view.at(bx, by);
-  float* depth_ptr = view.inv_w + offset;
-  float* id_ptr = reinterpret_cast<float*>(view.ids) + offset;
-  int written = 0;
-  for (int j = 0; j < kBlockSize; j += kRowsPerVector) {
-    // Inside every edge <=> the three values' OR is not negative.
-    vmask covered = in_x & ge_zero(edge_row[0] | edge_row[1] | edge_row[2]);
-    if constexpr (kCountFragments) count_fragments(view, offset, covered);
-    const vfloat depth = rows_depth(depth_base, lanes.depth_step_y, j, lanes.depth_lanes);
-    const vmask pass = covered & (depth > load_rows8(depth_ptr, stride));
-    merge_rows8(depth_ptr, stride, pass, depth);
-    merge_rows8(id_ptr, stride, pass, lanes.id_lanes);
-    written |= bits(pass);
-    for (int e = 0; e < 3; ++e) edge_row[e] = edge_row[e] + lanes.edge_dy[e];
-    offset += row_step;
-    depth_ptr += row_step;
-    id_ptr += row_step;
-  }
+  // would be reloaded every row. A block inside all three edges (29% of those walked on sponza)
+  // takes a loop without edge arithmetic: its coverage is `in_x` on every row.
+  const auto walk_rows = [&](auto whole_block) {
+    const std::size_t stride = view.stride, row_step = stride * kRowsPerVector;
+    std::size_t offset = view.at(bx, by);
+    float* depth_ptr = view.inv_w + offset;
+    float* id_ptr = reinterpret_cast<float*>(view.ids) + offset;
+    int written = 0;
+    for (int j = 0; j < kBlockSize; j += kRowsPerVector) {
+      vmask covered = in_x;
+      if constexpr (!decltype(whole_block)::value)  // inside every edge <=> their OR is >= 0
+        covered = covered & ge_zero(edge_row[0] | edge_row[1] | edge_row[2]);
+      if constexpr (kCountFragments) count_fragments(view, offset, covered);
+      const vfloat depth = rows_depth(depth_base, lanes.depth_step_y, j, lanes.depth_lanes);
+      const vmask pass = covered & (depth > load_rows8(depth_ptr, stride));
+      merge_rows8(depth_ptr, stride, pass, depth);
+      merge_rows8(id_ptr, stride, pass, lanes.id_lanes);
+      written |= bits(pass);
+      if constexpr (!decltype(whole_block)::value) {
+        for (int e = 0; e < 3; ++e) edge_row[e] = edge_row[e] + lanes.edge_dy[e];
+      }
+      offset += row_step;
+      depth_ptr += row_step;
+      id_ptr += row_step;
+    }
+    return written;
+  };
+  const int written = whole ? walk_rows(std::true_type{}) : walk_rows(std::false_type{});
   if (written != 0) hiz.dirty |= std::uint64_t{1} << block;
 }
 
@@ -356,7 +366,7 @@ inline void raster_span_rows(const TriangleSetup& t, int span_x, int x0, int x1,
   const vint lane_x = column + splat_i(span_x);
   const vmask in_x = (lane_x > splat_i(x0 - 1)) & (lane_x < splat_i(x1 + 1));
   const vfloat id_lanes = bitcast_f(splat_i(static_cast<std::int32_t>(id)));
-  unsigned block_rows = 0;  // bit r: a row of block row r was written
+  int written = 0;
   // No branch on coverage, and row pointers and the tile origin in locals, as in raster_block.
   const int tile_y0 = hiz.tile_y0;
   const std::size_t stride = view.stride, row_step = stride * kRowsPerVector;
@@ -370,7 +380,7 @@ inline void raster_span_rows(const TriangleSetup& t, int span_x, int x0, int x1,
     const vmask pass = covered & (depth > load_rows8(depth_ptr, stride));
     merge_rows8(depth_ptr, stride, pass, depth);
     merge_rows8(id_ptr, stride, pass, id_lanes);
-    block_rows |= static_cast<unsigned>(bits(pass) != 0) << block_of(y - tile_y0);
+    written |= bits(pass);
     offset += row_step;
     depth_ptr += row_step;
     id_ptr += row_step;
@@ -378,20 +388,25 @@ inline void raster_span_rows(const TriangleSetup& t, int span_x, int x0, int x1,
     edge[1] = edge[1] + edge_dy[1];
     edge[2] = edge[2] + edge_dy[2];
   }
-  // The written pixels lie in columns [x0, x1]: at most two blocks per block row.
+  // The written pixels lie in [x0, x1] × [y0, y1]: at most two blocks per block row, and
+  // usually one or two block rows. Marking all of them when any pixel passed costs one bound
+  // re-read where a block row got none; tracking rows cost ~4 instructions on every row.
+  if (written == 0) return;
   const int bx0 = block_of(x0 - hiz.tile_x0), bx1 = block_of(x1 - hiz.tile_x0);
-  for (unsigned r = block_rows; r != 0; r &= r - 1) {
-    const int by = __builtin_ctz(r);
+  const int by0 = block_of(y0 - tile_y0), by1 = block_of(y1 - tile_y0);
+  for (int by = by0; by <= by1; ++by) {
     for (int bx = bx0; bx <= bx1; ++bx) hiz.dirty |= std::uint64_t{1} << (by * kBlocksPerSide + bx);
   }
 }
 
 // The 8×8 blocks of a triangle's tile-clamped box [x0, x1] × [y0, y1]. The edge values step by
 // additions from block to block, and blocks outside an edge are dropped before any int32 or
-// depth set-up.
+// depth set-up. Inlined by force: past GCC's size limit, the call and the spills around it cost
+// more than the whole-block loop saved (callgrind: +2.1M instructions per sponza frame).
 template <bool kCountFragments>
-inline void raster_blocks(const TriangleSetup& t, int x0, int x1, int y0, int y1, std::uint32_t id,
-                          const TileView& view, TileHiZ& hiz) {
+[[gnu::always_inline]] inline void raster_blocks(const TriangleSetup& t, int x0, int x1, int y0,
+                                                 int y1, std::uint32_t id, const TileView& view,
+                                                 TileHiZ& hiz) {
   const int bx0 = x0 & ~(kBlockSize - 1), by0 = y0 & ~(kBlockSize - 1);
   BlockEdges edges = block_edges_at(t, bx0, by0);
   const BlockLanes lanes = block_lanes(t, id);

@@ -1,5 +1,6 @@
 // softao — rasterizer kernels, avx512 build of tile_kernel.inl.
 #include <cstdint>
+#include <type_traits>
 #include <vector>
 
 #include "raster_internal.hpp"
