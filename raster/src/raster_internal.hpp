@@ -58,7 +58,7 @@ struct VertexBuffer {
 };
 
 // Everything the tile kernel needs of one (piece of a) triangle.
-struct alignas(16) TriangleSetup {  // 16-aligned for the streaming stores of setup.cpp
+struct alignas(16) TriangleSetup {  // 16-aligned for the streaming stores of setup.cpp; 96 bytes
   std::int64_t edge_origin[3];      // edge function + fill-rule bias at pixel (0, 0)'s centre
   std::int32_t step_x[3];           // edge change per pixel in x, in units of kSubpixel
   std::int32_t step_y[3];           // ... in y
@@ -67,7 +67,11 @@ struct alignas(16) TriangleSetup {  // 16-aligned for the streaming stores of se
   std::int32_t min_x, min_y, max_x, max_y;  // pixel bounding box, clamped to the image
   // Snapped x extent under 8 pixels: the tile kernel takes the one-span-per-row path.
   bool narrow;
+  // Upper bound of every 1/w the kernels compute for the piece (setup.cpp's depth_bound): the
+  // hierarchical-Z test of a whole piece needs no plane evaluation.
+  float depth_bound;
 };
+static_assert(sizeof(TriangleSetup) == 96, "two cache lines; a new field would add a third");
 
 // Per-triangle attributes resolved into the G-buffer, indexed like the setups.
 struct TriangleAttributes {

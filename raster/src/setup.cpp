@@ -7,6 +7,7 @@
 #endif
 
 #include <algorithm>
+#include <bit>
 #include <cmath>
 
 namespace softao::raster {
@@ -281,6 +282,7 @@ class ChunkBuilder {
     t.depth_dx = (z1 * y2 - z2 * y1) / area;
     t.depth_dy = (z2 * x1 - z1 * x2) / area;
     t.depth_origin = z0 + t.depth_dx * (0.5 - x0) + t.depth_dy * (0.5 - y0);
+    t.depth_bound = depth_bound(t, v0.inv_w, v1.inv_w, v2.inv_w);
 
     const std::size_t local = setup_count_;
     const int tx0 = t.min_x / kTileSize, tx1 = t.max_x / kTileSize;
@@ -309,6 +311,25 @@ class ChunkBuilder {
     setup_count_ = local + 1;
     if (attributes_) chunk_.attributes.push_back(make_attributes(vertex, material));
     return true;
+  }
+
+  // Upper bound of every depth the tile kernels compute for a pixel the piece covers: the plane
+  // is linear, so its exact value there is at most the largest vertex 1/w; the kernels' float
+  // evaluation from a block or span origin up to 7 pixels outside the box adds a few roundings
+  // of at most 2^-24 of magnitudes below 1/w + 14 (|dx| + |dy|), which 2^-20 of the terms
+  // below covers (as the tile kernel's DepthBound); 2^-100 covers flush-to-zero. 1/w > 0, so
+  // scaling by 1 + 2^-22 before rounding to the nearest float keeps the float above the bound.
+  // NaN when the plane is: a NaN bound never skips anything. No branches: on sponza an exact
+  // round-up with std::nextafter cost 42 instructions and a misprediction in three per piece.
+  static float depth_bound(const TriangleSetup& t, float w0, float w1, float w2) {
+    // 1/w > 0, so the largest bit pattern is the largest value, and the integer max compiles to
+    // conditional moves (a floating max keeps std::max's NaN rule, which GCC branches on).
+    const std::int32_t b0 = std::bit_cast<std::int32_t>(w0), b1 = std::bit_cast<std::int32_t>(w1);
+    const std::int32_t b2 = std::bit_cast<std::int32_t>(w2);
+    const double nearest = std::bit_cast<float>(std::max(std::max(b0, b1), b2));
+    const double size = nearest + std::fabs(t.depth_dx) * (t.max_x - t.min_x + 16) +
+                        std::fabs(t.depth_dy) * (t.max_y - t.min_y + 16);
+    return static_cast<float>((nearest + size * 0x1p-20 + 0x1p-100) * (1.0 + 0x1p-22));
   }
 
   static std::int32_t min3(std::int32_t a, std::int32_t b, std::int32_t c) {

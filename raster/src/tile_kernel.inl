@@ -193,17 +193,15 @@ struct DepthBound {
 };
 
 // True when the triangle's pixels [x0, x1] × [y0, y1] (tile-clamped) all lie in blocks whose
-// stored depth is provably at least every depth it computes there.
+// stored depth is provably at least every depth it computes (its setup's depth_bound).
 inline bool hiz_occluded(TileHiZ& hiz, const TileView& view, const TriangleSetup& t, int x0, int y0,
                          int x1, int y1) {
-  const double start = t.depth_origin + t.depth_dx * x0 + t.depth_dy * y0;
-  const double bound = DepthBound(t.depth_dx, t.depth_dy, x1 - x0, y1 - y0).at(start);
+  const float bound = t.depth_bound;
   const int bx0 = block_of(x0 - hiz.tile_x0), bx1 = block_of(x1 - hiz.tile_x0);
   const int by0 = block_of(y0 - hiz.tile_y0), by1 = block_of(y1 - hiz.tile_y0);
   for (int by = by0; by <= by1; ++by) {
     for (int bx = bx0; bx <= bx1; ++bx) {
-      if (!(bound <= static_cast<double>(hiz_block(hiz, view, by * kBlocksPerSide + bx))))
-        return false;
+      if (!(bound <= hiz_block(hiz, view, by * kBlocksPerSide + bx))) return false;
     }
   }
   return true;
