@@ -513,30 +513,37 @@ inline void resolve_tile(const TileView* view, const RasterTargets& targets,
 
 // ---- reduced resolve ----------------------------------------------------------------------
 
-// Where the reduced resolve reads full row fy from column fx on: the frame's visibility buffer
-// after the tile stage (background where a tile was never drawn into) ...
+// Where the reduced resolve reads full row fy from column fx on, as `depth` (the first pixel's
+// 1/w, or its linear depth when kLinearDepth) and `ids`: the frame's visibility buffer after the
+// tile stage (background where a tile was never drawn into) ...
 struct VisibilityRows {
+  static constexpr bool kLinearDepth = false;
   const RasterTargets& targets;
   // False when the row segment lies in an untouched tile (all background).
-  bool operator()(int fx, int fy, const float*& inv_w, const std::uint32_t*& ids) const {
+  bool operator()(int fx, int fy, const float*& depth, const std::uint32_t*& ids) const {
     const std::size_t tile = static_cast<std::size_t>(fy / kTileSize) * targets.tiles_x +
                              static_cast<std::size_t>(fx / kTileSize);
     if (targets.tile_written[tile] == 0) return false;
     const std::size_t at =
         static_cast<std::size_t>(fy) * targets.stride + static_cast<std::size_t>(fx);
-    inv_w = targets.inv_w.data() + at;
+    depth = targets.inv_w.data() + at;
     ids = targets.ids.data() + at;
     return true;
   }
 };
 
-// ... or the tile just rasterized, inside the tile task.
+// ... or, inside the tile task, the tile just rasterized: its ids from the scratch and its
+// linear depth as resolve_tile has just stored it (still in cache), which saves the reduction
+// the divisions resolve_tile made.
 struct TileRows {
+  static constexpr bool kLinearDepth = true;
   const TileView& view;
-  bool operator()(int fx, int fy, const float*& inv_w, const std::uint32_t*& ids) const {
-    const std::size_t at = view.at(fx, fy);
-    inv_w = view.inv_w + at;
-    ids = view.ids + at;
+  const float* resolved_depth;  // the full G-buffer's depth plane, stride `width`
+  int width;
+  bool operator()(int fx, int fy, const float*& depth, const std::uint32_t*& ids) const {
+    depth = resolved_depth + static_cast<std::size_t>(fy) * static_cast<std::size_t>(width) +
+            static_cast<std::size_t>(fx);
+    ids = view.ids + view.at(fx, fy);
     return true;
   }
 };
@@ -552,11 +559,11 @@ inline void reduced_pixel(const Rows& rows, const FlatAttributes& attributes,
   for (int fy = y_begin; fy < y_end; ++fy) {
     // Pixel by pixel: after the tiles, an unaligned block may straddle a tile border.
     for (int fx = fx_begin; fx < fx_end; ++fx) {
-      const float* inv_w = nullptr;
+      const float* depth = nullptr;
       const std::uint32_t* ids = nullptr;
-      if (!rows(fx, fy, inv_w, ids)) continue;
+      if (!rows(fx, fy, depth, ids)) continue;
       const std::uint32_t id = *ids;
-      const float z = id == kBackgroundId ? 0.0f : 1.0f / *inv_w;
+      const float z = Rows::kLinearDepth ? *depth : id == kBackgroundId ? 0.0f : 1.0f / *depth;
       if (z > 0.0f && z < nearest) {
         nearest = z;
         chosen = id;
@@ -589,15 +596,18 @@ inline void reduced_group(const Rows& rows, const FlatAttributes& attributes,
   vfloat nearest = infinity;
   vint chosen = background;
   for (int fy = y_begin; fy < y_end; ++fy) {
-    const float* inv_w = nullptr;
+    const float* row_depth = nullptr;
     const std::uint32_t* row_ids = nullptr;
-    if (!rows(fx0, fy, inv_w, row_ids)) continue;  // all background: nothing to take
-    vfloat depth[kFactor], id[kFactor];            // in memory order, then by position in the block
+    if (!rows(fx0, fy, row_depth, row_ids)) continue;  // all background: nothing to take
+    vfloat depth[kFactor], id[kFactor];  // in memory order, then by position in the block
     for (int v = 0; v < kFactor; ++v) {
       const std::size_t at = static_cast<std::size_t>(v) * kLanes;
       const vint ids = load_i(reinterpret_cast<const std::int32_t*>(row_ids + at));
-      const vmask drawn = !(ids == background);
-      depth[v] = select(drawn, one / load(inv_w + at), zero);
+      if constexpr (Rows::kLinearDepth) {
+        depth[v] = load(row_depth + at);
+      } else {
+        depth[v] = select(!(ids == background), one / load(row_depth + at), zero);
+      }
       id[v] = bitcast_f(ids);
     }
     vfloat pixel[kFactor], pixel_id[kFactor];  // [k]: the block's k-th pixel in this row
@@ -659,8 +669,9 @@ inline void resolve_reduced_row(const RasterTargets& targets, const FlatAttribut
 // The reduced pixels of tile (tx, ty) when the reduction is fused into the tile task: the
 // factor divides the tile and both image sides, so every block lies inside one tile. `view` is
 // null for a tile nothing was drawn into.
-inline void reduce_tile(const TileView* view, const FlatAttributes& attributes,
-                        const ReducedOutputs& out, int tx, int ty) {
+inline void reduce_tile(const TileView* view, const float* resolved_depth, int width,
+                        const FlatAttributes& attributes, const ReducedOutputs& out, int tx,
+                        int ty) {
   const int f = out.factor, per_tile = kTileSize / f;
   const int x_begin = tx * per_tile, y_begin = ty * per_tile;
   const int x_end = x_begin + per_tile < out.width ? x_begin + per_tile : out.width;
@@ -675,7 +686,8 @@ inline void reduce_tile(const TileView* view, const FlatAttributes& attributes,
       }
       continue;
     }
-    reduced_span(TileRows{*view}, attributes, out, y, x_begin, x_end, f * y, f * y + f);
+    reduced_span(TileRows{*view, resolved_depth, width}, attributes, out, y, x_begin, x_end, f * y,
+                 f * y + f);
   }
 }
 
@@ -696,7 +708,8 @@ inline void raster_tile(const std::vector<Chunk>& chunks, int tx, int ty, Raster
   targets.tile_written[tile] = any_triangle ? 1 : 0;
   if (!any_triangle) {  // empty tiles cost nothing but writing their background
     resolve_tile(nullptr, targets, attributes, tx, ty, out);
-    if (out.reduced != nullptr) reduce_tile(nullptr, attributes, *out.reduced, tx, ty);
+    if (out.reduced != nullptr)
+      reduce_tile(nullptr, out.depth, targets.width, attributes, *out.reduced, tx, ty);
     return;
   }
 
@@ -761,7 +774,8 @@ inline void raster_tile(const std::vector<Chunk>& chunks, int tx, int ty, Raster
   }
   // Resolved while the tile is still in cache.
   resolve_tile(&view, targets, attributes, tx, ty, out);
-  if (out.reduced != nullptr) reduce_tile(&view, attributes, *out.reduced, tx, ty);
+  if (out.reduced != nullptr)
+    reduce_tile(&view, out.depth, targets.width, attributes, *out.reduced, tx, ty);
   if (!kCountFragments && out.keep_visibility) {
     // The visibility buffer stays for Rasterizer::resolve_reduced. Streaming stores: the lines
     // go to memory without being read first.
