@@ -4,7 +4,9 @@
 #include <cstdint>
 #include <limits>
 #include <string>
+#include <vector>
 
+#include "pass_inputs_internal.hpp"
 #include "softao/context.hpp"
 #include "softao/gbuffer.hpp"
 #include "softao/status.hpp"
@@ -107,6 +109,32 @@ inline Status check_int_range(const char* pass, const char* name, int value, int
                          " is outside [" + std::to_string(lo) + ", " + std::to_string(hi) + "]");
   }
   return Status();
+}
+
+// The start shared by the screen-space passes that need normals: G-buffer and projection
+// checked, and every pixel of `ao` open (1) until the kernel writes it.
+inline Status begin_pass(const char* pass, const GBuffer& gbuffer, const Projection& projection,
+                         std::vector<float>& ao) {
+  if (Status st = check_gbuffer(pass, gbuffer, true); !st) return st;
+  if (Status st = check_projection(pass, gbuffer, projection); !st) return st;
+  ao.assign(gbuffer.pixel_count(), 1.0f);
+  return Status();
+}
+
+// The G-buffer planes and image geometry every kernel reads.
+inline PassInputs pass_inputs(const GBuffer& gbuffer, const Projection& projection) {
+  PassInputs in;
+  in.depth = gbuffer.depth.data();
+  in.normal_x = gbuffer.normal_x.data();
+  in.normal_y = gbuffer.normal_y.data();
+  in.normal_z = gbuffer.normal_z.data();
+  in.width = gbuffer.width;
+  in.height = gbuffer.height;
+  in.two_over_width = 2.0f / static_cast<float>(gbuffer.width);
+  in.two_over_height = 2.0f / static_cast<float>(gbuffer.height);
+  in.tan_half_fov_x = projection.tan_half_fov_x;
+  in.tan_half_fov_y = projection.tan_half_fov_y;
+  return in;
 }
 
 }  // namespace softao::ao_detail

@@ -46,18 +46,9 @@ void fill_noise(hbao_detail::KernelParams& p) {
 hbao_detail::KernelParams make_params(const GBuffer& gbuffer, const Projection& projection,
                                       const HbaoSettings& s) {
   hbao_detail::KernelParams p;
-  p.depth = gbuffer.depth.data();
-  p.normal_x = gbuffer.normal_x.data();
-  p.normal_y = gbuffer.normal_y.data();
-  p.normal_z = gbuffer.normal_z.data();
-  p.width = gbuffer.width;
-  p.height = gbuffer.height;
+  static_cast<ao_detail::PassInputs&>(p) = ao_detail::pass_inputs(gbuffer, projection);
   const auto w = static_cast<float>(gbuffer.width);
   const auto h = static_cast<float>(gbuffer.height);
-  p.two_over_width = 2.0f / w;
-  p.two_over_height = 2.0f / h;
-  p.tan_half_fov_x = projection.tan_half_fov_x;
-  p.tan_half_fov_y = projection.tan_half_fov_y;
   p.ray_step_x = 2.0f * projection.tan_half_fov_x / w;
   p.ray_step_y = -2.0f * projection.tan_half_fov_y / h;  // image y runs down, view y up
   p.ray_origin_x = (0.5f * p.two_over_width - 1.0f) * projection.tan_half_fov_x;
@@ -85,9 +76,7 @@ hbao_detail::KernelParams make_params(const GBuffer& gbuffer, const Projection& 
 Status compute_hbao(Context& context, const GBuffer& gbuffer, const Projection& projection,
                     const HbaoSettings& settings, std::vector<float>& ao) {
   if (Status st = check_settings(settings); !st) return st;
-  if (Status st = ao_detail::check_gbuffer(kPass, gbuffer, true); !st) return st;
-  if (Status st = ao_detail::check_projection(kPass, gbuffer, projection); !st) return st;
-  ao.assign(gbuffer.pixel_count(), 1.0f);
+  if (Status st = ao_detail::begin_pass(kPass, gbuffer, projection, ao); !st) return st;
   if (gbuffer.pixel_count() == 0) return Status();
 
   const hbao_detail::KernelParams params = make_params(gbuffer, projection, settings);

@@ -1,6 +1,7 @@
 // softao — HBAO kernel interface shared by hbao.cpp and the two kernel translation units.
 #pragma once
 #include "noise_internal.hpp"
+#include "pass_inputs_internal.hpp"
 
 namespace softao::hbao_detail {
 
@@ -10,17 +11,7 @@ inline constexpr int kMaxDirections = 64;
 inline constexpr float kMaxRadiusPixels = 1e9f;
 
 // Everything the kernel needs, precomputed once per call (no transcendentals in the kernel).
-struct KernelParams {
-  const float* depth = nullptr;     // linear depth, 0 / non-finite / negative = background
-  const float* normal_x = nullptr;  // view-space face normal, planar
-  const float* normal_y = nullptr;
-  const float* normal_z = nullptr;
-  int width = 0;
-  int height = 0;
-  float two_over_width = 0.0f;   // 2 / W: pixel centre to NDC x
-  float two_over_height = 0.0f;  // 2 / H
-  float tan_half_fov_x = 1.0f;
-  float tan_half_fov_y = 1.0f;
+struct KernelParams : ao_detail::PassInputs {
   float ray_step_x = 0.0f;    // change of the eye ray (z = -1) per pixel along image +x
   float ray_step_y = 0.0f;    // ... per pixel along image +y (y down), so negative
   float ray_origin_x = 0.0f;  // eye ray x at pixel column 0's centre: ray_x(q) = q*step + origin

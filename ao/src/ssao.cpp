@@ -60,20 +60,11 @@ void fill_noise(ssao_detail::KernelParams& p) {
 ssao_detail::KernelParams make_params(const GBuffer& gbuffer, const Projection& projection,
                                       const SsaoSettings& s) {
   ssao_detail::KernelParams p;
-  p.depth = gbuffer.depth.data();
-  p.normal_x = gbuffer.normal_x.data();
-  p.normal_y = gbuffer.normal_y.data();
-  p.normal_z = gbuffer.normal_z.data();
-  p.width = gbuffer.width;
-  p.height = gbuffer.height;
+  static_cast<ao_detail::PassInputs&>(p) = ao_detail::pass_inputs(gbuffer, projection);
   const auto w = static_cast<float>(gbuffer.width);
   const auto h = static_cast<float>(gbuffer.height);
-  p.two_over_width = 2.0f / w;
-  p.two_over_height = 2.0f / h;
   p.half_width = 0.5f * w;
   p.half_height = 0.5f * h;
-  p.tan_half_fov_x = projection.tan_half_fov_x;
-  p.tan_half_fov_y = projection.tan_half_fov_y;
   p.pixel_size_at_depth1 = 2.0f * projection.tan_half_fov_y / h;
   p.radius = s.radius;
   p.constant_bias = s.bias > 0.0f ? s.bias : s.radius * kAutoBiasPerRadius;
@@ -90,9 +81,7 @@ ssao_detail::KernelParams make_params(const GBuffer& gbuffer, const Projection& 
 Status compute_ssao(Context& context, const GBuffer& gbuffer, const Projection& projection,
                     const SsaoSettings& settings, std::vector<float>& ao) {
   if (Status st = check_settings(settings); !st) return st;
-  if (Status st = ao_detail::check_gbuffer(kPass, gbuffer, true); !st) return st;
-  if (Status st = ao_detail::check_projection(kPass, gbuffer, projection); !st) return st;
-  ao.assign(gbuffer.pixel_count(), 1.0f);
+  if (Status st = ao_detail::begin_pass(kPass, gbuffer, projection, ao); !st) return st;
   if (gbuffer.pixel_count() == 0) return Status();
 
   const ssao_detail::KernelParams params = make_params(gbuffer, projection, settings);

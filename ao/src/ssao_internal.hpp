@@ -1,26 +1,15 @@
 // softao — SSAO kernel interface shared by ssao.cpp and the two kernel translation units.
 #pragma once
 #include "noise_internal.hpp"
+#include "pass_inputs_internal.hpp"
 
 namespace softao::ssao_detail {
 
 inline constexpr int kMaxSamples = 256;
 
-struct KernelParams {
-  const float* depth = nullptr;     // linear depth, 0 / non-finite / negative = background
-  const float* normal_x = nullptr;  // view-space face normal, planar
-  const float* normal_y = nullptr;
-  const float* normal_z = nullptr;
-  int width = 0;
-  int height = 0;
-  float two_over_width = 0.0f;   // 2 / W: pixel centre to NDC x
-  float two_over_height = 0.0f;  // 2 / H
-  float half_width = 0.0f;       // W / 2: NDC to pixels
+struct KernelParams : ao_detail::PassInputs {
+  float half_width = 0.0f;  // W / 2: NDC to pixels
   float half_height = 0.0f;
-  float tan_half_fov_x = 1.0f;
-  float tan_half_fov_y = 1.0f;
-  float inv_tan_half_fov_x = 1.0f;
-  float inv_tan_half_fov_y = 1.0f;
   float pixel_size_at_depth1 = 0.0f;  // 2 tan_half_fov_y / H: a pixel's world size at depth 1
   float radius = 0.0f;
   float constant_bias = 0.0f;  // world units
