@@ -103,47 +103,29 @@ bool BakedAo::trace(const glm::dvec3& eye, const glm::dvec3& direction, double n
 Status BakedAo::compute(const Scene& scene, const Camera& camera, const GBuffer& gbuffer,
                         const Projection& projection, float /*radius*/, int /*samples*/,
                         std::vector<float>& ao) {
-  if (prepared_ == nullptr || world_.scene() == nullptr) {
-    return Status::error("--ao baked: compute() called before prepare()");
-  }
-  if (prepared_ != &scene) {
-    return Status::error("--ao baked: compute() called for a scene other than the prepared one");
-  }
-  const int width = gbuffer.width;
-  const int height = gbuffer.height;
-  if (width <= 0 || height <= 0 || gbuffer.depth.size() != gbuffer.pixel_count() ||
-      projection.width != width || projection.height != height) {
-    return Status::error("--ao baked: G-buffer " + std::to_string(width) + "x" +
-                         std::to_string(height) + " does not match the projection " +
-                         std::to_string(projection.width) + "x" +
-                         std::to_string(projection.height) + " or its depth channel");
+  if (Status st = vertex_ao_detail::check_compute("--ao baked",
+                                                  prepared_ != nullptr && world_.scene() != nullptr,
+                                                  prepared_ == &scene, gbuffer, projection);
+      !st) {
+    return st;
   }
   ao.assign(gbuffer.pixel_count(), 1.0f);
-
-  const glm::dmat4 camera_to_world = glm::inverse(camera.view());
-  const glm::dmat3 rotation(camera_to_world);
-  const glm::dvec3 eye = glm::dvec3(camera_to_world[3]) - world_.origin();
-  const double tan_x = static_cast<double>(projection.tan_half_fov_x);
-  const double tan_y = static_cast<double>(projection.tan_half_fov_y);
-  const double znear = static_cast<double>(projection.znear);
-
-  context_.pool().parallel_for(static_cast<std::size_t>(height), [&](std::size_t row, int) {
+  const vertex_ao_detail::PixelRays rays(camera, projection, world_.origin());
+  const int width = gbuffer.width;
+  context_.pool().parallel_for(static_cast<std::size_t>(gbuffer.height), [&](std::size_t row, int) {
     const int y = static_cast<int>(row);
     for (int x = 0; x < width; ++x) {
       const std::size_t pixel = row * static_cast<std::size_t>(width) + static_cast<std::size_t>(x);
       const double depth = static_cast<double>(gbuffer.depth[pixel]);
       if (!(depth > 0.0)) continue;  // background stays 1
-      const double ndc_x = (x + 0.5) * 2.0 / width - 1.0;
-      const double ndc_y = 1.0 - (y + 0.5) * 2.0 / height;
-      const glm::dvec3 unnormalised = rotation * glm::dvec3(ndc_x * tan_x, ndc_y * tan_y, -1.0);
-      const double per_depth = glm::length(unnormalised);  // ray length per unit view depth
-      const glm::dvec3 direction = unnormalised / per_depth;
+      double per_depth = 0.0;        // ray length per unit view depth
+      const glm::dvec3 direction = rays.direction(x, y, per_depth);
       const double raster_t = depth * per_depth;
       float value = 1.0f;
       // Where the two disagree (a silhouette pixel), fall back to the first hit from the near
       // plane; a pixel the ray misses entirely keeps 1.
-      if (!trace(eye, direction, raster_t * (1.0 - kDepthWindow), value)) {
-        if (!trace(eye, direction, znear * per_depth, value)) value = 1.0f;
+      if (!trace(rays.eye, direction, raster_t * (1.0 - kDepthWindow), value)) {
+        if (!trace(rays.eye, direction, rays.znear * per_depth, value)) value = 1.0f;
       }
       ao[pixel] = value;
     }

@@ -366,11 +366,11 @@ float EmbreeAo::pixel_ao(const SurfacePoint& surface, std::uint64_t pixel_index,
 Status EmbreeAo::compute(const Scene& scene, const Camera& camera, const GBuffer& gbuffer,
                          const Projection& projection, float radius, int samples,
                          std::vector<float>& ao) {
-  if (prepared_ == nullptr || scene_.scene == nullptr) {
-    return Status::error("raytrace: compute() called before prepare()");
-  }
-  if (prepared_ != &scene) {
-    return Status::error("raytrace: compute() called for a scene other than the prepared one");
+  if (Status st = vertex_ao_detail::check_compute("raytrace",
+                                                  prepared_ != nullptr && scene_.scene != nullptr,
+                                                  prepared_ == &scene, gbuffer, projection);
+      !st) {
+    return st;
   }
   if (!(radius > 0.0f) || !std::isfinite(radius)) {
     return Status::error("raytrace: --radius must be a positive finite number, got " +
@@ -380,47 +380,30 @@ Status EmbreeAo::compute(const Scene& scene, const Camera& camera, const GBuffer
     return Status::error("raytrace: --samples must be in [1, " + std::to_string(kMaxSamples) +
                          "], got " + std::to_string(samples));
   }
-  const int width = gbuffer.width;
-  const int height = gbuffer.height;
-  if (width <= 0 || height <= 0 || gbuffer.depth.size() != gbuffer.pixel_count() ||
-      projection.width != width || projection.height != height) {
-    return Status::error("raytrace: G-buffer " + std::to_string(width) + "x" +
-                         std::to_string(height) + " does not match the projection " +
-                         std::to_string(projection.width) + "x" +
-                         std::to_string(projection.height) + " or its depth channel");
-  }
   ao.assign(gbuffer.pixel_count(), 1.0f);
 
   // Eye and pixel rays in double, relative to the BVH origin.
-  const glm::dmat4 camera_to_world = glm::inverse(camera.view());
-  const glm::dmat3 rotation(camera_to_world);
-  const glm::dvec3 eye = glm::dvec3(camera_to_world[3]) - origin_;
-  const double tan_x = static_cast<double>(projection.tan_half_fov_x);
-  const double tan_y = static_cast<double>(projection.tan_half_fov_y);
-  const double znear = static_cast<double>(projection.znear);
+  const vertex_ao_detail::PixelRays rays(camera, projection, origin_);
   const bool has_normals = gbuffer.has_normals();
-
-  context_.pool().parallel_for(static_cast<std::size_t>(height), [&](std::size_t row, int) {
+  const int width = gbuffer.width;
+  context_.pool().parallel_for(static_cast<std::size_t>(gbuffer.height), [&](std::size_t row, int) {
     const int y = static_cast<int>(row);
     for (int x = 0; x < width; ++x) {
       const std::size_t pixel = row * static_cast<std::size_t>(width) + static_cast<std::size_t>(x);
       const double depth = static_cast<double>(gbuffer.depth[pixel]);
       if (!(depth > 0.0)) continue;  // background stays 1
-      const double ndc_x = (x + 0.5) * 2.0 / width - 1.0;
-      const double ndc_y = 1.0 - (y + 0.5) * 2.0 / height;
-      const glm::dvec3 unnormalised = rotation * glm::dvec3(ndc_x * tan_x, ndc_y * tan_y, -1.0);
-      const double per_depth = glm::length(unnormalised);  // ray length per unit view depth
-      const glm::dvec3 direction = unnormalised / per_depth;
+      double per_depth = 0.0;        // ray length per unit view depth
+      const glm::dvec3 direction = rays.direction(x, y, per_depth);
 
       SurfacePoint surface;
-      if (!find_surface(eye, direction, znear * per_depth, surface)) {
+      if (!find_surface(rays.eye, direction, rays.znear * per_depth, surface)) {
         // The rasterizer saw something the ray missed (a silhouette pixel): use its point/normal.
         surface.eye_distance = depth * per_depth;
-        surface.position = eye + direction * surface.eye_distance;
+        surface.position = rays.eye + direction * surface.eye_distance;
         glm::dvec3 normal(0.0);
         if (has_normals) {
-          normal = rotation * glm::dvec3(gbuffer.normal_x[pixel], gbuffer.normal_y[pixel],
-                                         gbuffer.normal_z[pixel]);
+          normal = rays.rotation * glm::dvec3(gbuffer.normal_x[pixel], gbuffer.normal_y[pixel],
+                                              gbuffer.normal_z[pixel]);
         }
         const double length = glm::length(normal);
         surface.normal = length > 0.0 ? normal / length : -direction;

@@ -16,8 +16,11 @@
 
 #include <glm/glm.hpp>
 
+#include "softao/camera.hpp"
 #include "softao/context.hpp"
+#include "softao/gbuffer.hpp"
 #include "softao/scene.hpp"
+#include "softao/status.hpp"
 
 namespace softao::vertex_ao_detail {
 
@@ -130,5 +133,51 @@ inline bool finite3(const glm::dvec3& v) {
 inline glm::dvec3 to_world(const glm::dmat4& world, const glm::vec3& p) {
   return glm::dvec3(world * glm::dvec4(glm::dvec3(p), 1.0));
 }
+
+// ---- compute() of the screen-driven ray-traced passes (reference and --ao baked) -------------
+
+// The checks their compute() starts with; `who` prefixes each message.
+inline Status check_compute(const char* who, bool prepared, bool same_scene, const GBuffer& gbuffer,
+                            const Projection& projection) {
+  const std::string w(who);
+  if (!prepared) return Status::error(w + ": compute() called before prepare()");
+  if (!same_scene) {
+    return Status::error(w + ": compute() called for a scene other than the prepared one");
+  }
+  const int width = gbuffer.width, height = gbuffer.height;
+  if (width <= 0 || height <= 0 || gbuffer.depth.size() != gbuffer.pixel_count() ||
+      projection.width != width || projection.height != height) {
+    return Status::error(w + ": G-buffer " + std::to_string(width) + "x" + std::to_string(height) +
+                         " does not match the projection " + std::to_string(projection.width) +
+                         "x" + std::to_string(projection.height) + " or its depth channel");
+  }
+  return Status();
+}
+
+// Eye rays through pixel centres, in double, with the eye relative to the BVH origin.
+struct PixelRays {
+  glm::dmat3 rotation;  // view to world
+  glm::dvec3 eye;
+  double tan_x, tan_y, znear;
+  int width, height;
+  PixelRays(const Camera& camera, const Projection& projection, const glm::dvec3& origin) {
+    const glm::dmat4 camera_to_world = glm::inverse(camera.view());
+    rotation = glm::dmat3(camera_to_world);
+    eye = glm::dvec3(camera_to_world[3]) - origin;
+    tan_x = static_cast<double>(projection.tan_half_fov_x);
+    tan_y = static_cast<double>(projection.tan_half_fov_y);
+    znear = static_cast<double>(projection.znear);
+    width = projection.width;
+    height = projection.height;
+  }
+  // Unit direction through pixel (x, y), and the ray's length per unit of view depth.
+  glm::dvec3 direction(int x, int y, double& per_depth) const {
+    const double ndc_x = (x + 0.5) * 2.0 / width - 1.0;
+    const double ndc_y = 1.0 - (y + 0.5) * 2.0 / height;
+    const glm::dvec3 unnormalised = rotation * glm::dvec3(ndc_x * tan_x, ndc_y * tan_y, -1.0);
+    per_depth = glm::length(unnormalised);
+    return unnormalised / per_depth;
+  }
+};
 
 }  // namespace softao::vertex_ao_detail
