@@ -347,16 +347,8 @@ float EmbreeAo::pixel_ao(const SurfacePoint& surface, std::uint64_t pixel_index,
   for (int s = 0; s < samples; ++s) {
     const glm::dvec3 local = cosine_direction_local(sequence.point(s));
     const glm::dvec3 direction = tangent * local.x + bitangent * local.y + surface.normal * local.z;
-    RTCRay ray{};
-    ray.org_x = static_cast<float>(origin.x);
-    ray.org_y = static_cast<float>(origin.y);
-    ray.org_z = static_cast<float>(origin.z);
-    ray.dir_x = static_cast<float>(direction.x);
-    ray.dir_y = static_cast<float>(direction.y);
-    ray.dir_z = static_cast<float>(direction.z);
-    ray.tnear = static_cast<float>(offset);
-    ray.tfar = radius;
-    ray.mask = 0xFFFFFFFFu;
+    RTCRay ray =
+        vertex_ao_detail::occlusion_ray(origin, direction, static_cast<float>(offset), radius);
     rtcOccluded1(scene_.scene, &context, &ray);
     if (ray.tfar >= 0.0f) ++open;  // Embree sets tfar = -inf on an occluded ray
   }

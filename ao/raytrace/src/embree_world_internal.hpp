@@ -51,6 +51,22 @@ inline RTCRayHit primary_ray(const glm::dvec3& origin, const glm::dvec3& directi
   return query;
 }
 
+// An occlusion (shadow) ray from `origin` along `direction` over [near_t, far_t].
+inline RTCRay occlusion_ray(const glm::dvec3& origin, const glm::dvec3& direction, float near_t,
+                            float far_t) {
+  RTCRay ray{};
+  ray.org_x = static_cast<float>(origin.x);
+  ray.org_y = static_cast<float>(origin.y);
+  ray.org_z = static_cast<float>(origin.z);
+  ray.dir_x = static_cast<float>(direction.x);
+  ray.dir_y = static_cast<float>(direction.y);
+  ray.dir_z = static_cast<float>(direction.z);
+  ray.tnear = near_t;
+  ray.tfar = far_t;
+  ray.mask = 0xFFFFFFFFu;
+  return ray;
+}
+
 inline double to_unit(std::uint64_t bits) {
   return static_cast<double>(bits >> 11) * 0x1.0p-53;
 }

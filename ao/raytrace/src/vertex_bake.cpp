@@ -107,16 +107,7 @@ float vertex_ao(const EmbreeWorld& world, const VertexJob& job, float radius, in
   for (int s = 0; s < samples; ++s) {
     const glm::dvec3 local = cosine_direction_local(sequence.point(s));
     const glm::dvec3 direction = tangent * local.x + bitangent * local.y + job.normal * local.z;
-    RTCRay ray{};
-    ray.org_x = static_cast<float>(job.origin.x);
-    ray.org_y = static_cast<float>(job.origin.y);
-    ray.org_z = static_cast<float>(job.origin.z);
-    ray.dir_x = static_cast<float>(direction.x);
-    ray.dir_y = static_cast<float>(direction.y);
-    ray.dir_z = static_cast<float>(direction.z);
-    ray.tnear = near_t;
-    ray.tfar = radius;
-    ray.mask = 0xFFFFFFFFu;
+    RTCRay ray = occlusion_ray(job.origin, direction, near_t, radius);
     rtcOccluded1(world.scene(), &context, &ray);
     if (ray.tfar >= 0.0f) ++open;  // Embree sets tfar = -inf on an occluded ray
   }
