@@ -326,7 +326,8 @@ class ChunkBuilder {
     // conditional moves (a floating max keeps std::max's NaN rule, which GCC branches on).
     const std::int32_t b0 = std::bit_cast<std::int32_t>(w0), b1 = std::bit_cast<std::int32_t>(w1);
     const std::int32_t b2 = std::bit_cast<std::int32_t>(w2);
-    const double nearest = std::bit_cast<float>(std::max(std::max(b0, b1), b2));
+    const double nearest =
+        static_cast<double>(std::bit_cast<float>(std::max(std::max(b0, b1), b2)));
     const double size = nearest + std::fabs(t.depth_dx) * (t.max_x - t.min_x + 16) +
                         std::fabs(t.depth_dy) * (t.max_y - t.min_y + 16);
     return static_cast<float>((nearest + size * 0x1p-20 + 0x1p-100) * (1.0 + 0x1p-22));
