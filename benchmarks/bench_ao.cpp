@@ -45,11 +45,13 @@ static void BM_Hbao(benchmark::State& state) {
   settings.radius = radius();
   softao::Context& ctx = bench::context(static_cast<int>(state.range(3)), simd);
   std::vector<float> ao;
-  if (!softao::compute_hbao(ctx, f.gbuffer, f.projection, settings, ao))
+  if (!softao::compute_hbao(ctx, f.gbuffer, f.projection, settings, ao)) {
     state.SkipWithError("warm-up failed");
+  }
   for (auto _ : state) {
-    if (!softao::compute_hbao(ctx, f.gbuffer, f.projection, settings, ao))
+    if (!softao::compute_hbao(ctx, f.gbuffer, f.projection, settings, ao)) {
       state.SkipWithError("hbao failed");
+    }
   }
   state.counters["samples_per_s"] = benchmark::Counter(
       static_cast<double>(f.gbuffer.pixel_count()) * settings.directions * settings.steps,
@@ -81,11 +83,13 @@ static void BM_Ssao(benchmark::State& state) {
   settings.radius = radius();
   softao::Context& ctx = bench::context(2, simd);
   std::vector<float> ao;
-  if (!softao::compute_ssao(ctx, f.gbuffer, f.projection, settings, ao))
+  if (!softao::compute_ssao(ctx, f.gbuffer, f.projection, settings, ao)) {
     state.SkipWithError("warm-up failed");
+  }
   for (auto _ : state) {
-    if (!softao::compute_ssao(ctx, f.gbuffer, f.projection, settings, ao))
+    if (!softao::compute_ssao(ctx, f.gbuffer, f.projection, settings, ao)) {
       state.SkipWithError("ssao failed");
+    }
   }
 }
 BENCHMARK(BM_Ssao)
@@ -102,8 +106,9 @@ static void BM_Blur(benchmark::State& state) {
   settings.mode = state.range(0) != 0 ? softao::BlurMode::kBilateral : softao::BlurMode::kGaussian;
   softao::Context& ctx = bench::context(static_cast<int>(state.range(2)), simd);
   std::vector<float> ao(f.gbuffer.pixel_count(), 0.5f), scratch;
-  if (!softao::blur_ao(ctx, f.gbuffer, settings, ao, scratch))
+  if (!softao::blur_ao(ctx, f.gbuffer, settings, ao, scratch)) {
     state.SkipWithError("warm-up failed");
+  }
   for (auto _ : state) {
     if (!softao::blur_ao(ctx, f.gbuffer, settings, ao, scratch)) state.SkipWithError("blur failed");
   }

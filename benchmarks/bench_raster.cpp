@@ -51,11 +51,13 @@ static void BM_RasterSponza(benchmark::State& state) {
   softao::RasterStats stats;
   softao::GBufferChannels channels;
   channels.normals = true;
-  if (!rasterizer.render(s, cam, 1920, 1080, channels, g, stats))
+  if (!rasterizer.render(s, cam, 1920, 1080, channels, g, stats)) {
     state.SkipWithError("render failed");
+  }
   for (auto _ : state) {
-    if (!rasterizer.render(s, cam, 1920, 1080, channels, g, stats))
+    if (!rasterizer.render(s, cam, 1920, 1080, channels, g, stats)) {
       state.SkipWithError("render failed");
+    }
   }
   state.counters["triangles_rasterized"] = static_cast<double>(stats.triangles_rasterized);
 }

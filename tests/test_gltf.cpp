@@ -564,8 +564,9 @@ TEST_CASE("hostile GLB containers are refused before parsing", "[gltf]") {
     return load_error(path);
   };
   const auto patch_u32 = [](std::vector<unsigned char>& bytes, std::size_t at, std::uint32_t v) {
-    for (int i = 0; i < 4; ++i)
+    for (int i = 0; i < 4; ++i) {
       bytes[at + static_cast<std::size_t>(i)] = static_cast<unsigned char>(v >> (8 * i));
+    }
   };
   std::vector<unsigned char> bytes = glb;
   patch_u32(bytes, 8, 0xFFFFFFF0u);  // declared length beyond the file
@@ -594,10 +595,11 @@ TEST_CASE("hostile GLB containers are refused before parsing", "[gltf]") {
       bytes[(seed >> 8) % bytes.size()] = static_cast<unsigned char>(seed >> 24);
     }
     Status status = softao::load_gltf_from_memory(bytes.data(), bytes.size(), "", true, scene);
-    if (!status.ok())
+    if (!status.ok()) {
       CHECK(status.message().find('\n') == std::string::npos);
-    else
+    } else {
       CHECK(scene.validate().ok());
+    }
   }
 }
 
@@ -695,8 +697,9 @@ TEST_CASE("refusals name the file and the culprit in one line", "[gltf]") {
   }
   SECTION("absurdly deep hierarchies") {
     Doc doc = single_triangle({{"children", {1}}});
-    for (int n = 1; n < 3000; ++n)
+    for (int n = 1; n < 3000; ++n) {
       doc.node(n + 1 < 3000 ? json{{"children", {n + 1}}} : json::object());
+    }
     CHECK(contains(load_error(doc.write_gltf("deep")), "deeper than"));
   }
   SECTION("non-finite node transforms") {
@@ -835,8 +838,9 @@ TEST_CASE("Debian assimp glTF2 test models", "[gltf][assimp]") {
     const Scene scene = load_ok(path);
     for (std::size_t instance = 0; instance < scene.instances.size(); ++instance) {
       const softao::Mesh& mesh = scene.meshes[scene.instances[instance].mesh];
-      for (std::size_t t = 0; t < mesh.triangle_count(); ++t)
+      for (std::size_t t = 0; t < mesh.triangle_count(); ++t) {
         CHECK(face_normal(scene, instance, t).z > 0.0);
+      }
     }
   }
   // Cameras.gltf: one perspective camera (yfov 0.7) at (0.5, 0.5, 3); the orthographic one is

@@ -126,10 +126,11 @@ json deep_chain(std::size_t depth) {
   json nodes = json::array();
   for (std::size_t i = 0; i < depth; ++i) {
     json node = json::object();
-    if (i + 1 < depth)
+    if (i + 1 < depth) {
       node["children"] = {i + 1};
-    else
+    } else {
       node["mesh"] = 0;
+    }
     nodes.push_back(node);
   }
   doc["nodes"] = nodes;
@@ -471,10 +472,11 @@ std::size_t depth_mismatches(const softao::GBuffer& a, const softao::GBuffer& b,
   for (std::size_t i = 0; i < a.pixel_count(); ++i) {
     const float za = a.depth[i];
     const float zb = b.depth[i];
-    if ((za > 0.0f) != (zb > 0.0f))
+    if ((za > 0.0f) != (zb > 0.0f)) {
       ++mismatches;
-    else if (za > 0.0f && std::abs(za - zb) > relative * za)
+    } else if (za > 0.0f && std::abs(za - zb) > relative * za) {
       ++mismatches;
+    }
   }
   return mismatches;
 }

@@ -77,8 +77,9 @@ TEST_CASE("a 2x2 case computed by hand", "[metrics]") {
 TEST_CASE("p99 is the nearest-rank 99th percentile", "[metrics]") {
   // |errors| = 0.01, 0.02, ..., 1.00 (in a scrambled order): the 99th smallest is 0.99.
   std::vector<float> reference(100, 0.0f), test(100);
-  for (int i = 0; i < 100; ++i)
+  for (int i = 0; i < 100; ++i) {
     test[static_cast<std::size_t>((i * 37) % 100)] = static_cast<float>(i + 1) / 100.0f;
+  }
   ErrorMetrics metrics;
   REQUIRE(compute_error_metrics(reference, test, 10, 10, {}, metrics).ok());
   CHECK(metrics.p99 == Approx(0.99).margin(1e-6));

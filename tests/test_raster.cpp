@@ -89,8 +89,9 @@ Truth brute_force(const Camera& cam, int w, int h, int x, int y, glm::dvec3 a, g
   const bool centre = ray_hits(cam, w, h, x + 0.5, y + 0.5, a, b, c);
   const double d[4][2] = {{-eps, -eps}, {eps, -eps}, {-eps, eps}, {eps, eps}};
   for (const auto& o : d) {
-    if (ray_hits(cam, w, h, x + 0.5 + o[0], y + 0.5 + o[1], a, b, c) != centre)
+    if (ray_hits(cam, w, h, x + 0.5 + o[0], y + 0.5 + o[1], a, b, c) != centre) {
       return Truth::kAmbiguous;
+    }
   }
   return centre ? Truth::kIn : Truth::kOut;
 }
@@ -321,8 +322,9 @@ TEST_CASE("clipping: camera inside a box, triangles behind the eye, crossing nea
   const Camera cam = origin_camera(0.01, 100.0, 60.0);
   SECTION("inside a double-sided box every pixel is covered exactly once") {
     std::vector<glm::vec3> p;
-    for (int i = 0; i < 8; ++i)
+    for (int i = 0; i < 8; ++i) {
       p.emplace_back((i & 1) ? 1.f : -1.f, (i & 2) ? 1.f : -1.f, (i & 4) ? 1.f : -1.f);
+    }
     const std::vector<std::uint32_t> idx = {0, 1, 3, 0, 3, 2, 4, 6, 7, 4, 7, 5, 0, 4, 5, 0, 5, 1,
                                             2, 3, 7, 2, 7, 6, 0, 2, 6, 0, 6, 4, 1, 5, 7, 1, 7, 3};
     Builder b;
@@ -419,9 +421,10 @@ TEST_CASE("image sizes 1x1, 7x3, 4097x17 and 7680x4320", "[raster]") {
       const std::size_t centre = static_cast<std::size_t>(h / 2) * w + w / 2;
       REQUIRE(std::abs(g.depth[centre] - 2.0f) < 1e-5f);
       for (std::size_t i = 0; i < g.pixel_count(); ++i) {
-        if (g.fragments[i] == 0 || g.depth[i] <= 0.0f)
+        if (g.fragments[i] == 0 || g.depth[i] <= 0.0f) {
           FAIL("pixel " << i << " of " << w << "x" << h << " uncovered, simd "
                         << static_cast<int>(simd));
+        }
       }
     }
   }

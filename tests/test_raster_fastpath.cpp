@@ -284,8 +284,9 @@ TEST_CASE("shading is byte-identical for shared and mixed materials and on every
   const GBuffer b = synthetic_gbuffer(w, h, mixed);
   const std::vector<std::uint8_t> reference = shade_image(a, scene, ao, SimdRequest::kScalar);
   // Nothing past the image is written.
-  for (std::size_t i = static_cast<std::size_t>(3) * w * h; i < reference.size(); ++i)
+  for (std::size_t i = static_cast<std::size_t>(3) * w * h; i < reference.size(); ++i) {
     REQUIRE(reference[i] == 0xAB);
+  }
   // Each pixel as in an image of its material alone (no 8-pixel group there mixes materials).
   std::vector<std::vector<std::uint8_t>> alone;
   for (std::uint16_t m : {std::uint16_t{0}, std::uint16_t{2}}) {

@@ -108,16 +108,18 @@ TEST_CASE("the cornell room is open towards +Z and double-sided", "[scene]") {
   const softao::Bounds bounds = scene.world_bounds();
   CHECK(bounds.max.z == Approx(1.0));
   bool any_double_sided = false;
-  for (const softao::Material& material : scene.materials)
+  for (const softao::Material& material : scene.materials) {
     any_double_sided |= material.double_sided;
+  }
   CHECK(any_double_sided);
   // No wall lies in the z = 1 plane: every triangle touching z = 1 is a floor, ceiling or side
   // wall.
   for (const softao::Mesh& mesh : scene.meshes) {
     for (std::size_t t = 0; t < mesh.triangle_count(); ++t) {
       int at_front = 0;
-      for (int k = 0; k < 3; ++k)
+      for (int k = 0; k < 3; ++k) {
         at_front += mesh.positions[mesh.indices[3 * t + k]].z > 0.999f ? 1 : 0;
+      }
       CHECK(at_front < 3);
     }
   }

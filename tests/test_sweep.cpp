@@ -86,8 +86,9 @@ TEST_CASE("sweep CSV, SVG and PNG have the expected shape", "[sweep]") {
                              "p99", "bias", "pareto"}) {
     CHECK(std::find(header.begin(), header.end(), column) != header.end());
   }
-  for (std::size_t i = 1; i < lines.size(); ++i)
+  for (std::size_t i = 1; i < lines.size(); ++i) {
     CHECK(split(lines[i], ',').size() == header.size());
+  }
   CHECK(lines[3].find(",inf,") != std::string::npos);
 
   const softao::cli::PlotText text{"test 64x48", "subtitle"};

@@ -78,8 +78,9 @@ TEST_CASE("overlay: text pixels follow the glyph bits, clipped to the image", "[
     draw_text_block(big, 4, 4, {"|"}, style);
     // '|' is column 2 lit in every row: pixels x 8..9, y 4..17.
     for (int y = 4; y < 4 + 14; ++y) {
-      for (int x = 8; x < 10; ++x)
+      for (int x = 8; x < 10; ++x) {
         CHECK(big.pixels[(static_cast<std::size_t>(y) * big.width + x) * 3] == 255);
+      }
     }
     CHECK(big.pixels[(static_cast<std::size_t>(4) * big.width + 7) * 3] == 0);
   }

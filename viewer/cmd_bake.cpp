@@ -154,8 +154,9 @@ int run_bake(const Args& args) {
                       "libembree-dev and rebuild)");
 #else
   std::unique_ptr<Context> context;
-  if (Status s = make_context(options.render, context); !s)
+  if (Status s = make_context(options.render, context); !s) {
     return report_error(kExitUsage, s.message());
+  }
   LoadedScene loaded;
   if (Status s = load_scene(options.render.scene, loaded); !s) {
     return report_error(kExitUsage, s.message());

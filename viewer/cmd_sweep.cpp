@@ -367,8 +367,9 @@ bool read_cached(const std::string& ao_path, const std::string& depth_path, int 
   }
   int w = 0, h = 0, c = 0;
   if (!read_pfm(ao_path, out.ao, w, h, c) || w != width || h != height || c != 1) return false;
-  if (!read_pfm(depth_path, out.depth, w, h, c) || w != width || h != height || c != 1)
+  if (!read_pfm(depth_path, out.depth, w, h, c) || w != width || h != height || c != 1) {
     return false;
+  }
   return true;
 }
 
@@ -513,11 +514,13 @@ int run_sweep(const Args& args) {
   }
 
   std::unique_ptr<Context> context;
-  if (Status s = make_context(options.render, context); !s)
+  if (Status s = make_context(options.render, context); !s) {
     return report_error(kExitUsage, s.message());
+  }
   LoadedScene loaded;
-  if (Status s = load_scene(options.render.scene, loaded); !s)
+  if (Status s = load_scene(options.render.scene, loaded); !s) {
     return report_error(kExitUsage, s.message());
+  }
   FrameSettings base;
   if (Status s = make_frame_settings(options.render, loaded, base); !s) {
     return report_error(kExitUsage, s.message());
@@ -526,11 +529,13 @@ int run_sweep(const Args& args) {
   Progress progress(!options.quiet);
   Renderer renderer(*context);
   std::unique_ptr<RayTracedAo> raytracer;
-  if (Status s = make_raytracer(*context, raytracer); !s)
+  if (Status s = make_raytracer(*context, raytracer); !s) {
     return report_error(kExitFailure, s.message());
+  }
   progress.show("sweep: preparing the ray tracer (BVH) ...");
-  if (Status s = raytracer->prepare(loaded.scene); !s)
+  if (Status s = raytracer->prepare(loaded.scene); !s) {
     return report_error(kExitFailure, s.message());
+  }
   renderer.set_ray_traced_ao(raytracer.get());
 
   const auto reference_start = std::chrono::steady_clock::now();

@@ -580,10 +580,11 @@ std::string render_flags_help() {
       left += ' ';
       left += spec.metavar;
     }
-    if (left.size() < 30)
+    if (left.size() < 30) {
       left.resize(30, ' ');
-    else
+    } else {
       left.append("\n").append(30, ' ');
+    }
     text << left << spec.help;
     if (!spec.default_text.empty()) text << " [default: " << spec.default_text << "]";
     text << "\n";

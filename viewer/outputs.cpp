@@ -63,8 +63,9 @@ std::vector<PendingOutput> image_outputs(const RenderOptions& options, const Fra
                          if (result.ao.size() != static_cast<std::size_t>(w) * h) {
                            return Status::error("no AO term was produced");
                          }
-                         if (!ends_with_png(path))
+                         if (!ends_with_png(path)) {
                            return write_pfm(path, result.ao.data(), w, h, 1);
+                         }
                          const auto gray = ao_to_gray8(result.ao);
                          return write_png(path, gray.data(), w, h, 1);
                        }});

@@ -54,12 +54,13 @@ std::string format(const char* pattern, double value) {
   if (std::isinf(value)) return value > 0 ? "inf" : "-inf";
   char buffer[64];
   const bool significant = std::string_view(pattern) == "%.6g";
-  if (significant)
+  if (significant) {
     std::snprintf(buffer, sizeof buffer, "%.6g", value);
-  else if (std::string_view(pattern) == "%.2f")
+  } else if (std::string_view(pattern) == "%.2f") {
     std::snprintf(buffer, sizeof buffer, "%.2f", value);
-  else
+  } else {
     std::snprintf(buffer, sizeof buffer, "%.4f", value);
+  }
   return buffer;
 }
 
@@ -116,16 +117,17 @@ std::string hex(Rgb c) {
 std::string escape_xml(const std::string& text) {
   std::string out;
   for (char c : text) {
-    if (c == '&')
+    if (c == '&') {
       out += "&amp;";
-    else if (c == '<')
+    } else if (c == '<') {
       out += "&lt;";
-    else if (c == '>')
+    } else if (c == '>') {
       out += "&gt;";
-    else if (c == '"')
+    } else if (c == '"') {
       out += "&quot;";
-    else
+    } else {
       out += c;
+    }
   }
   return out;
 }

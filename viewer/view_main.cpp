@@ -276,10 +276,11 @@ class Viewer {
       window_->wait_events(events);  // blocks: no busy loop while nothing changes
       if (!handle_events(events, /*follow_resize=*/true)) break;
       Status st;
-      if (needs_render_)
+      if (needs_render_) {
         st = render_and_present();
-      else if (needs_present_)
+      } else if (needs_present_) {
         st = present();
+      }
       if (!st) return report_error(kExitFailure, st.message());
     }
     return kExitOk;
@@ -556,8 +557,9 @@ class Viewer {
 
 int run_view(const Args& args) {
   ViewOptions options;
-  if (auto error = parse_view_options(args, options))
+  if (auto error = parse_view_options(args, options)) {
     return report_error(kExitUsage, error->message);
+  }
   if (options.render.help) {
     print_view_help();
     return kExitOk;
@@ -577,8 +579,9 @@ int run_view(const Args& args) {
     return report_error(kExitUsage, baked_unavailable_reason());
   }
   std::unique_ptr<Context> context;
-  if (Status s = make_context(options.render, context); !s)
+  if (Status s = make_context(options.render, context); !s) {
     return report_error(kExitUsage, s.message());
+  }
   LoadedScene loaded;
   if (Status s = load_scene(options.render.scene, loaded); !s) {
     return report_error(kExitUsage, s.message());

@@ -257,10 +257,11 @@ std::string shell_quote(const std::string& word) {
   if (plain) return word;
   std::string quoted = "'";
   for (char c : word) {
-    if (c == '\'')
+    if (c == '\'') {
       quoted += "'\\''";
-    else
+    } else {
       quoted += c;
+    }
   }
   return quoted + "'";
 }

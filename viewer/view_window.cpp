@@ -83,8 +83,9 @@ Status Window::open(const std::string& title, int width, int height, std::unique
   if (sdl.window == nullptr) return sdl_failure("SDL_CreateWindow");
   sdl.renderer = SDL_CreateRenderer(sdl.window, -1, 0);
   // No GPU driver (a plain X server such as Xvfb): SDL's software renderer always works.
-  if (sdl.renderer == nullptr)
+  if (sdl.renderer == nullptr) {
     sdl.renderer = SDL_CreateRenderer(sdl.window, -1, SDL_RENDERER_SOFTWARE);
+  }
   if (sdl.renderer == nullptr) return sdl_failure("SDL_CreateRenderer");
   out = std::move(window);
   return {};

@@ -149,24 +149,27 @@ Status Renderer::render(const Scene& scene, const FrameSettings& settings, Frame
     case AoMode::kHbao: {
       HbaoSettings hbao = settings.ao.hbao;
       hbao.radius = settings.ao.radius;
-      if (Status s = compute_hbao(context_, ao_gbuffer, ao_projection, hbao, ao_target); !s)
+      if (Status s = compute_hbao(context_, ao_gbuffer, ao_projection, hbao, ao_target); !s) {
         return s;
+      }
       have_ao = true;
       break;
     }
     case AoMode::kSsao: {
       SsaoSettings ssao = settings.ao.ssao;
       ssao.radius = settings.ao.radius;
-      if (Status s = compute_ssao(context_, ao_gbuffer, ao_projection, ssao, ao_target); !s)
+      if (Status s = compute_ssao(context_, ao_gbuffer, ao_projection, ssao, ao_target); !s) {
         return s;
+      }
       have_ao = true;
       break;
     }
     case AoMode::kUnsharp: {
       UnsharpSettings unsharp = settings.ao.unsharp;
       unsharp.radius = settings.ao.radius;
-      if (Status s = compute_unsharp(context_, ao_gbuffer, ao_projection, unsharp, ao_target); !s)
+      if (Status s = compute_unsharp(context_, ao_gbuffer, ao_projection, unsharp, ao_target); !s) {
         return s;
+      }
       have_ao = true;
       break;
     }

@@ -24,8 +24,9 @@ Status check_settings(const HbaoSettings& s) {
     return Status::error(std::string(kPass) + ": angle_bias " + ao_detail::describe(s.angle_bias) +
                          " is outside [0, pi/2)");
   }
-  if (Status st = ao_detail::check_non_negative(kPass, "attenuation", s.attenuation); !st)
+  if (Status st = ao_detail::check_non_negative(kPass, "attenuation", s.attenuation); !st) {
     return st;
+  }
   return ao_detail::check_non_negative(kPass, "contrast", s.contrast);
 }
 

@@ -69,8 +69,9 @@ void gaussian_filter(std::vector<double>& plane, std::vector<double>& scratch, i
       double sum = 0.0;
       for (int k = -kSsimHalfWidth; k <= kSsimHalfWidth; ++k) {
         const int sx = x + k;
-        if (sx >= 0 && sx < width)
+        if (sx >= 0 && sx < width) {
           sum += taps[static_cast<std::size_t>(k + kSsimHalfWidth)] * plane[at(sx, y)];
+        }
       }
       scratch[at(x, y)] = sum;
     }
@@ -80,8 +81,9 @@ void gaussian_filter(std::vector<double>& plane, std::vector<double>& scratch, i
       double sum = 0.0;
       for (int k = -kSsimHalfWidth; k <= kSsimHalfWidth; ++k) {
         const int sy = y + k;
-        if (sy >= 0 && sy < height)
+        if (sy >= 0 && sy < height) {
           sum += taps[static_cast<std::size_t>(k + kSsimHalfWidth)] * scratch[at(x, sy)];
+        }
       }
       plane[at(x, y)] = sum;
     }
@@ -211,8 +213,9 @@ Status compute_depth_metrics(std::span<const float> reference, std::span<const f
     out.max_relative_error = std::max(out.max_relative_error, relative);
     ++out.covered_in_both;
   }
-  if (out.covered_in_both > 0)
+  if (out.covered_in_both > 0) {
     out.mean_relative_error = sum / static_cast<double>(out.covered_in_both);
+  }
   return {};
 }
 

@@ -249,8 +249,9 @@ inline std::int32_t lane(vint a, int i) {
 // inactive; inactive indices are never read). Four gathers of one channel each.
 inline void gather_records4(const float* base, vint idx, vmask active, vfloat out[4]) {
   const __m512i scaled = _mm512_slli_epi32(idx.v, 2);  // records are < 2^30 floats
-  for (int c = 0; c < 4; ++c)
+  for (int c = 0; c < 4; ++c) {
     out[c].v = _mm512_mask_i32gather_ps(_mm512_setzero_ps(), active.v, scaled, base + c, 4);
+  }
 }
 // The low 16 bits of lanes [0, n) to p[0], ..., p[n - 1]; p[n..15] are not touched.
 inline void store_u16_first(std::uint16_t* p, vint a, int n) {

@@ -78,13 +78,15 @@ Status Context::create(const ContextOptions& options, std::unique_ptr<Context>& 
       path = SimdPath::kScalar;
       break;
     case SimdRequest::kAvx2:
-      if (!cpu_has_avx2())
+      if (!cpu_has_avx2()) {
         return Status::error("simd: avx2 was requested but this CPU lacks AVX2/FMA");
+      }
       path = SimdPath::kAvx2;
       break;
     case SimdRequest::kAvx512:
-      if (!cpu_has_avx512())
+      if (!cpu_has_avx512()) {
         return Status::error("simd: avx512 was requested but this CPU lacks AVX-512 F/BW/DQ/VL");
+      }
       path = SimdPath::kAvx512;
       break;
   }

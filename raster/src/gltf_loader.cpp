@@ -117,8 +117,9 @@ bool external_file_exists(const std::string& joined, void* user) {
                                  ? access.base_dir
                                  : access.base_dir + "/";
   if (access.base_dir.empty() || joined.compare(0, prefix.size(), prefix) != 0) {
-    if (access.refusal.empty())
+    if (access.refusal.empty()) {
       access.refusal = "external file '" + joined + "' refused (no scene folder)";
+    }
     return false;
   }
   const std::string uri = joined.substr(prefix.size());
@@ -174,8 +175,9 @@ Status check_glb_layout(const unsigned char* data, std::size_t size) {
   if (size < 20) return Status::error("GLB too short (" + std::to_string(size) + " bytes)");
   if (!has_glb_magic(data, size)) return Status::error("not a GLB file (bad magic)");
   const std::uint32_t version = read_u32_le(data + 4);
-  if (version != 2)
+  if (version != 2) {
     return Status::error("GLB version " + std::to_string(version) + " (only 2 is supported)");
+  }
   const std::uint64_t declared = read_u32_le(data + 8);
   if (declared > size) {
     return Status::error("GLB header length " + std::to_string(declared) +
@@ -233,16 +235,18 @@ Status check_json_depth(const char* text, std::size_t size) {
   for (std::size_t i = 0; i < size; ++i) {
     const char c = text[i];
     if (in_string) {
-      if (c == '\\')
+      if (c == '\\') {
         ++i;
-      else if (c == '"')
+      } else if (c == '"') {
         in_string = false;
+      }
     } else if (c == '"') {
       in_string = true;
     } else if (c == '[' || c == '{') {
-      if (++depth > kMaxJsonDepth)
+      if (++depth > kMaxJsonDepth) {
         return Status::error("JSON nested deeper than " + std::to_string(kMaxJsonDepth) +
                              " levels");
+      }
     } else if ((c == ']' || c == '}') && depth > 0) {
       --depth;
     }
@@ -383,19 +387,22 @@ Status check_member_types(const nlohmann::json& node, const std::string& where) 
     const std::string path = where.empty() ? key : where + "." + key;
     if (key == "extras") continue;
     const unsigned kinds = expected_kinds(key);
-    if (kinds != 0 && !has_kind(it.value(), kinds))
+    if (kinds != 0 && !has_kind(it.value(), kinds)) {
       return Status::error("'" + path + "' must be " + kind_names(kinds));
+    }
     if (key == "extensions") {
       for (auto ext = it.value().begin(); ext != it.value().end(); ++ext) {
-        if (!ext.value().is_object())
+        if (!ext.value().is_object()) {
           return Status::error("'" + path + "." + ext.key() + "' must be an object");
+        }
       }
       continue;
     }
     if (key == "attributes") {
       for (auto attr = it.value().begin(); attr != it.value().end(); ++attr) {
-        if (!is_index(attr.value()))
+        if (!is_index(attr.value())) {
           return Status::error("'" + path + "." + attr.key() + "' must be a non-negative integer");
+        }
       }
       continue;
     }
@@ -439,8 +446,9 @@ Status precheck_json(const char* text, std::size_t size) {
         unsupported += (unsupported.empty() ? "" : ", ") + entry.get<std::string>();
       }
     }
-    if (!unsupported.empty())
+    if (!unsupported.empty()) {
       return Status::error("required extension(s) not supported: " + unsupported);
+    }
   }
   return check_member_types(document, "");
 }
@@ -600,11 +608,13 @@ class ModelReader {
       }
     } else {
       const unsigned char zeros[8] = {};
-      for (std::size_t i = 0; i < out.size(); ++i)
+      for (std::size_t i = 0; i < out.size(); ++i) {
         out[i] = convert(zeros, accessor.componentType, accessor.normalized);
+      }
     }
-    if (accessor.sparse.isSparse)
+    if (accessor.sparse.isSparse) {
       return apply_sparse(accessor, what, comp_bytes, wanted_components, convert, out);
+    }
     return Status();
   }
 
@@ -755,10 +765,11 @@ class SceneBuilder {
     // lies on (or below) a cycle: refused like any cyclic graph, not silently left out.
     if (model_.scenes.empty()) {
       for (std::size_t n = 0; n < model_.nodes.size(); ++n) {
-        if (!visited_[n])
+        if (!visited_[n]) {
           return Status::error("cyclic node graph at " +
                                node_label(static_cast<int>(n), model_.nodes[n]) +
                                " (no root reaches it)");
+        }
       }
     }
     if (scene_.materials.empty()) default_material();
@@ -771,8 +782,9 @@ class SceneBuilder {
     for (const std::string& name : model_.extensionsRequired) {
       if (!extension_supported(name)) unsupported += (unsupported.empty() ? "" : ", ") + name;
     }
-    if (!unsupported.empty())
+    if (!unsupported.empty()) {
       return Status::error("required extension(s) not supported: " + unsupported);
+    }
     return Status();
   }
 
@@ -817,8 +829,9 @@ class SceneBuilder {
     std::vector<char> is_child(model_.nodes.size(), 0);
     for (const tinygltf::Node& node : model_.nodes) {
       for (int child : node.children) {
-        if (child >= 0 && static_cast<std::size_t>(child) < is_child.size())
+        if (child >= 0 && static_cast<std::size_t>(child) < is_child.size()) {
           is_child[static_cast<std::size_t>(child)] = 1;
+        }
       }
     }
     for (std::size_t n = 0; n < model_.nodes.size(); ++n) {
@@ -829,15 +842,17 @@ class SceneBuilder {
 
   static Status local_matrix(const tinygltf::Node& node, const std::string& what, glm::dmat4& out) {
     if (!node.matrix.empty()) {
-      if (node.matrix.size() != 16)
+      if (node.matrix.size() != 16) {
         return Status::error(what + ": matrix has " + std::to_string(node.matrix.size()) +
                              " values");
+      }
       out = glm::make_mat4(node.matrix.data());  // column-major, as glTF stores it
     } else {
       glm::dmat4 translation(1.0), rotation(1.0), scale(1.0);
       if (!node.translation.empty()) {
-        if (node.translation.size() != 3)
+        if (node.translation.size() != 3) {
           return Status::error(what + ": translation needs 3 values");
+        }
         translation[3] =
             glm::dvec4(node.translation[0], node.translation[1], node.translation[2], 1.0);
       }
@@ -846,8 +861,9 @@ class SceneBuilder {
         glm::dquat q(node.rotation[3], node.rotation[0], node.rotation[1],
                      node.rotation[2]);  // w, x, y, z
         const double length = glm::length(q);
-        if (!(length > 0.0) || !std::isfinite(length))
+        if (!(length > 0.0) || !std::isfinite(length)) {
           return Status::error(what + ": rotation quaternion is zero or non-finite");
+        }
         rotation = glm::mat4_cast(q / length);
       }
       if (!node.scale.empty()) {
@@ -877,9 +893,10 @@ class SceneBuilder {
     // A node reached twice without a cycle has two parents (not a tree); refusing it keeps the
     // walk linear in the node count instead of exponential on hostile DAGs.
     if (visited_[n]) return Status::error(what + " is reached twice (more than one parent)");
-    if (depth >= kMaxNodeDepth)
+    if (depth >= kMaxNodeDepth) {
       return Status::error("node hierarchy deeper than " + std::to_string(kMaxNodeDepth) + " at " +
                            what);
+    }
     on_path_[n] = 1;
     visited_[n] = 1;
 
@@ -936,8 +953,9 @@ class SceneBuilder {
       if (!status) return status;
       mesh_converted_[m] = 1;
     }
-    for (std::uint32_t mesh : mesh_primitives_[m])
+    for (std::uint32_t mesh : mesh_primitives_[m]) {
       scene_.instances.push_back(Instance{mesh, world});
+    }
     return Status();
   }
 
@@ -1070,11 +1088,13 @@ class SceneBuilder {
         accessor.componentType == TINYGLTF_COMPONENT_TYPE_FLOAT ||
         (accessor.normalized && (accessor.componentType == TINYGLTF_COMPONENT_TYPE_UNSIGNED_BYTE ||
                                  accessor.componentType == TINYGLTF_COMPONENT_TYPE_UNSIGNED_SHORT));
-    if (!usable_type)
+    if (!usable_type) {
       return fail("accessor " + std::to_string(accessor_index) +
                   " is not float or normalized unsigned");
-    if (components != 1 && components != 3 && components != 4)
+    }
+    if (components != 1 && components != 3 && components != 4) {
       return fail("has an unusable accessor type");
+    }
     std::vector<float> values;
     Status status = reader_.read(accessor_index, components, position_component, values);
     if (!status) return fail(status.message());
@@ -1232,10 +1252,11 @@ Status load_gltf(const std::string& path, Scene& out) {
   }
   const std::string extension = lower(path);
   bool binary = has_glb_magic(bytes.data(), bytes.size());
-  if (ends_with(extension, ".glb"))
+  if (ends_with(extension, ".glb")) {
     binary = true;
-  else if (ends_with(extension, ".gltf"))
+  } else if (ends_with(extension, ".gltf")) {
     binary = false;
+  }
   if (bytes.empty()) return Status::error(path + ": empty file");
   return parse_and_build(bytes.data(), bytes.size(), parent_folder(path), binary, path, out);
 }

@@ -191,8 +191,9 @@ json build_document(const Scene& scene, BinaryBuilder& binary) {
 }
 
 void append_u32(std::vector<unsigned char>& out, std::uint32_t value) {
-  for (int shift = 0; shift < 32; shift += 8)
+  for (int shift = 0; shift < 32; shift += 8) {
     out.push_back(static_cast<unsigned char>(value >> shift));
+  }
 }
 
 std::vector<unsigned char> glb_bytes(const std::string& json_text,

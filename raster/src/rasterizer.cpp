@@ -116,8 +116,9 @@ void Rasterizer::Impl::prepare_instances(const Scene& scene, const Camera& camer
     // Camera-relative: view × world composed in double, so far-away placements keep precision.
     const glm::dmat4 m = view * inst.world;
     for (int row = 0; row < 3; ++row) {
-      for (int col = 0; col < 4; ++col)
+      for (int col = 0; col < 4; ++col) {
         matrices[12 * i + 4 * row + col] = static_cast<float>(m[col][row]);
+      }
     }
     const std::size_t count = mesh.positions.size();
     if (count >= kTransformBatch) {
@@ -263,11 +264,13 @@ Status Rasterizer::render(const Scene& scene, const Camera& camera, int width, i
   if (Status s = camera.validate(); !s) return s;
   if (channels.reduced_factor != 1) {
     if (Status s = check_reduced_factor("render", channels.reduced_factor); !s) return s;
-    if (reduced == nullptr)
+    if (reduced == nullptr) {
       return Status::error("render: GBufferChannels::reduced_factor needs a reduced G-buffer");
+    }
   }
-  if (scene.materials.size() > kNoMaterial)
+  if (scene.materials.size() > kNoMaterial) {
     return Status::error("scene: more than 65535 materials");
+  }
   Impl& im = *impl_;
   stats = RasterStats{};
   stats.triangles_in = scene.triangle_count();
@@ -335,12 +338,13 @@ Status Rasterizer::render(const Scene& scene, const Camera& camera, int width, i
     stats.triangles_culled += c.culled;
   }
   // Gathers index with signed 32-bit lanes.
-  if (ids >= 0x7FFFFFFFu)
+  if (ids >= 0x7FFFFFFFu) {
     return Status::error("scene: more than 2^31 triangle pieces survive clipping");
+  }
   // Attributes become one dense record per piece, indexed by global id, for the resolve.
   FlatAttributes& fa = im.attributes;
   fa.records.resize(frame.attributes ? FlatAttributes::kRecord * ids : 0);
-  if (frame.attributes)
+  if (frame.attributes) {
     im.context.pool().parallel_for(chunk_count, [&](std::size_t c, int) {
       const Chunk& chunk = im.chunks[c];
       float* record = fa.records.data() + FlatAttributes::kRecord * chunk.first_id;
@@ -353,6 +357,7 @@ Status Rasterizer::render(const Scene& scene, const Camera& camera, int width, i
         record += FlatAttributes::kRecord;
       }
     });
+  }
   stats.bin_ms = elapsed_ms(start);
 
   start = std::chrono::steady_clock::now();

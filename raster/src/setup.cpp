@@ -61,8 +61,9 @@ inline void store_streaming(TriangleSetup* destination, const TriangleSetup& set
   static_assert(sizeof(TriangleSetup) % 16 == 0);
   const auto* from = reinterpret_cast<const __m128i*>(&setup);
   auto* to = reinterpret_cast<__m128i*>(destination);
-  for (std::size_t i = 0; i < sizeof(TriangleSetup) / 16; ++i)
+  for (std::size_t i = 0; i < sizeof(TriangleSetup) / 16; ++i) {
     _mm_stream_si128(to + i, _mm_load_si128(from + i));
+  }
 #else
   *destination = setup;
 #endif
@@ -199,8 +200,9 @@ class ChunkBuilder {
       return;
     }
     ClipVertex a[16], b[16];
-    for (int k = 0; k < 3; ++k)
+    for (int k = 0; k < 3; ++k) {
       a[k] = {double(map.p00) * p[k].x, double(map.p11) * p[k].y, -p[k].z, k};
+    }
     const double znear = double(map.znear);
     int n = clip_polygon(a, 3, b, [&](const ClipVertex& c) { return c.w - znear; });
     ClipVertex* poly = b;
@@ -363,8 +365,9 @@ class ChunkBuilder {
   // Room for `more` pairs past pair_count_. scratch_pairs is never shrunk (its size is the
   // capacity here), so once grown a frame writes it through a plain pointer.
   void reserve_pairs(std::size_t more) {
-    if (pair_count_ + more <= pair_capacity_) [[likely]]
-      return;
+    if (pair_count_ + more <= pair_capacity_) {
+      [[likely]] return;
+    }
     chunk_.scratch_pairs.resize(
         std::max<std::size_t>({1024, 2 * pair_capacity_, pair_count_ + more}));
     pairs_ = chunk_.scratch_pairs.data();

@@ -153,8 +153,9 @@ inline float hiz_block(TileHiZ& hiz, const TileView& view, int block) {
                      static_cast<std::size_t>((index / kBlocksPerSide) * kBlockSize) * stride +
                      static_cast<std::size_t>((index % kBlocksPerSide) * kBlockSize);
     vfloat m = load_rows8(p, stride);
-    for (int r = kRowsPerVector; r < kBlockSize; r += kRowsPerVector)
+    for (int r = kRowsPerVector; r < kBlockSize; r += kRowsPerVector) {
       m = min(m, load_rows8(p + r * stride, stride));
+    }
     hiz.farthest[block] = reduce_min(m);
     hiz.dirty &= ~bit;
   }
@@ -255,8 +256,9 @@ inline BlockLanes block_lanes(const TriangleSetup& t, std::uint32_t id) {
   const vint column = lane_column();
   for (int e = 0; e < 3; ++e) {
     l.edge_offset[e] = column * splat_i(t.step_x[e]);
-    if constexpr (kRowsPerVector > 1)
+    if constexpr (kRowsPerVector > 1) {
       l.edge_offset[e] = l.edge_offset[e] + lane_row() * splat_i(t.step_y[e]);
+    }
     l.edge_dy[e] = splat_i(t.step_y[e] * kRowsPerVector);
   }
   l.depth_lanes = to_float(column) * splat(static_cast<float>(t.depth_dx));
@@ -317,8 +319,9 @@ inline void raster_block(const TriangleSetup& t, const BlockLanes& lanes, const 
     int written = 0;
     for (int j = 0; j < kBlockSize; j += kRowsPerVector) {
       vmask covered = in_x;
-      if constexpr (!decltype(whole_block)::value)  // inside every edge <=> their OR is >= 0
+      if constexpr (!decltype(whole_block)::value) {  // inside every edge <=> their OR is >= 0
         covered = covered & ge_zero(edge_row[0] | edge_row[1] | edge_row[2]);
+      }
       if constexpr (kCountFragments) count_fragments(view, offset, covered);
       const vfloat depth = rows_depth(depth_base, lanes.depth_step_y, j, lanes.depth_lanes);
       const vmask pass = covered & (depth > load_rows8(depth_ptr, stride));
@@ -414,8 +417,9 @@ template <bool kCountFragments>
   for (int by = by0; by <= y1; by += kBlockSize) {
     std::int64_t at[3] = {edges.at[0], edges.at[1], edges.at[2]};
     for (int bx = bx0; bx <= x1; bx += kBlockSize) {
-      if (!block_rejected(at, edges))
+      if (!block_rejected(at, edges)) {
         raster_block<kCountFragments>(t, lanes, at, edges, bx, by, x0, x1, view, hiz);
+      }
       for (int e = 0; e < 3; ++e) at[e] += edges.block_dx[e];
     }
     for (int e = 0; e < 3; ++e) edges.at[e] += edges.block_dy[e];
@@ -651,14 +655,17 @@ inline void reduced_span(const Rows& rows, const FlatAttributes& attributes,
   const std::size_t row = static_cast<std::size_t>(y) * static_cast<std::size_t>(out.width);
   int x = x_begin;
   if (out.aligned_columns && out.factor == 2) {
-    for (; x + kLanes <= x_end; x += kLanes)
+    for (; x + kLanes <= x_end; x += kLanes) {
       reduced_group<2>(rows, attributes, out, x, y_begin, y_end, row + x);
+    }
   } else if (out.aligned_columns && out.factor == 4) {
-    for (; x + kLanes <= x_end; x += kLanes)
+    for (; x + kLanes <= x_end; x += kLanes) {
       reduced_group<4>(rows, attributes, out, x, y_begin, y_end, row + x);
+    }
   }
-  for (; x < x_end; ++x)
+  for (; x < x_end; ++x) {
     reduced_pixel(rows, attributes, out, x, y_begin, y_end, row + static_cast<std::size_t>(x));
+  }
 }
 
 inline void resolve_reduced_row(const RasterTargets& targets, const FlatAttributes& attributes,
@@ -681,8 +688,9 @@ inline void reduce_tile(const TileView* view, const float* resolved_depth, int w
       const std::size_t row = static_cast<std::size_t>(y) * static_cast<std::size_t>(out.width);
       for (int x = x_begin; x < x_end; ++x) {
         out.depth[row + x] = 0.0f;
-        if (out.normal_x != nullptr)
+        if (out.normal_x != nullptr) {
           out.normal_x[row + x] = out.normal_y[row + x] = out.normal_z[row + x] = 0.0f;
+        }
       }
       continue;
     }
@@ -708,8 +716,9 @@ inline void raster_tile(const std::vector<Chunk>& chunks, int tx, int ty, Raster
   targets.tile_written[tile] = any_triangle ? 1 : 0;
   if (!any_triangle) {  // empty tiles cost nothing but writing their background
     resolve_tile(nullptr, targets, attributes, tx, ty, out);
-    if (out.reduced != nullptr)
+    if (out.reduced != nullptr) {
       reduce_tile(nullptr, out.depth, targets.width, attributes, *out.reduced, tx, ty);
+    }
     return;
   }
 
@@ -774,8 +783,9 @@ inline void raster_tile(const std::vector<Chunk>& chunks, int tx, int ty, Raster
   }
   // Resolved while the tile is still in cache.
   resolve_tile(&view, targets, attributes, tx, ty, out);
-  if (out.reduced != nullptr)
+  if (out.reduced != nullptr) {
     reduce_tile(&view, out.depth, targets.width, attributes, *out.reduced, tx, ty);
+  }
   if (!kCountFragments && out.keep_visibility) {
     // The visibility buffer stays for Rasterizer::resolve_reduced. Streaming stores: the lines
     // go to memory without being read first.

@@ -212,8 +212,9 @@ void EmbreeAo::flatten(const Scene& scene) {
         ++dropped;
         continue;
       }
-      for (int corner = 0; corner < 3; ++corner)
+      for (int corner = 0; corner < 3; ++corner) {
         extend(bounds, world[mesh.indices[3 * t + corner]]);
+      }
     }
   }
   origin_ = bounds.empty ? glm::dvec3(0.0) : bounds.centre();

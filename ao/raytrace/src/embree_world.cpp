@@ -62,8 +62,9 @@ std::string EmbreeWorld::take_error() {
 
 Status EmbreeWorld::build(Context& context, const Scene& scene, const std::string& who) {
   release();
-  if (Status status = scene.validate(); !status)
+  if (Status status = scene.validate(); !status) {
     return Status::error(who + ": " + status.message());
+  }
   std::uint64_t vertex_total = 0;
   std::uint64_t triangle_total = 0;
   for (const Instance& instance : scene.instances) {

@@ -169,8 +169,9 @@ Status bake_vertex_ao(Context& context, const Scene& scene, const BakeSettings& 
           .count();
 
   std::uint64_t total = 0;
-  for (const Instance& instance : scene.instances)
+  for (const Instance& instance : scene.instances) {
     total += scene.meshes[instance.mesh].positions.size();
+  }
 
   Scene baked;
   baked.materials = scene.materials;
