@@ -39,7 +39,7 @@ struct Builder {
     mesh.material = static_cast<std::uint32_t>(material);
     scene.meshes.push_back(std::move(mesh));
     scene.instances.push_back({static_cast<std::uint32_t>(scene.meshes.size() - 1), world});
-    return mesh.material;
+    return scene.meshes.back().material;  // not `mesh`'s: it was moved from
   }
 };
 

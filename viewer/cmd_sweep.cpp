@@ -242,7 +242,9 @@ std::vector<SweepSetting> make_settings(const std::vector<std::string>& modes,
   for (const std::string& mode : modes) {
     if (mode == "hbao") {
       const std::pair<int, int> grid[] = {{2, 2}, {4, 4}, {8, 6}, {8, 8}, {16, 8}, {16, 16}};
-      for (const auto& [d, s] : grid) {
+      for (const auto& entry : grid) {
+        // Plain copies, not structured bindings: clang 14 (clang-tidy) cannot capture those.
+        const int d = entry.first, s = entry.second;
         add(AoMode::kHbao, "hbao", std::to_string(d) + "x" + std::to_string(s),
             [d, s](SweepSetting& x) {
               x.directions = d;

@@ -50,9 +50,6 @@ struct Range {
   }
 };
 
-constexpr Range closed(double low, double high) {
-  return {low, high, false, false};
-}
 constexpr Range positive() {
   return {0.0, kInf, true, true};
 }

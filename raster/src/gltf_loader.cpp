@@ -671,12 +671,12 @@ class ModelReader {
       case TINYGLTF_COMPONENT_TYPE_UNSIGNED_BYTE:
         return p[0];
       case TINYGLTF_COMPONENT_TYPE_UNSIGNED_SHORT: {
-        std::uint16_t v;
+        std::uint16_t v = 0;
         std::memcpy(&v, p, 2);
         return v;
       }
       default: {
-        std::uint32_t v;
+        std::uint32_t v = 0;
         std::memcpy(&v, p, 4);
         return v;
       }
@@ -691,7 +691,7 @@ class ModelReader {
 float position_component(const unsigned char* p, int component_type, bool normalized) {
   switch (component_type) {
     case TINYGLTF_COMPONENT_TYPE_FLOAT: {
-      float v;
+      float v = 0;
       std::memcpy(&v, p, 4);
       return v;
     }
@@ -702,12 +702,12 @@ float position_component(const unsigned char* p, int component_type, bool normal
     case TINYGLTF_COMPONENT_TYPE_UNSIGNED_BYTE:
       return normalized ? static_cast<float>(p[0]) / 255.0f : static_cast<float>(p[0]);
     case TINYGLTF_COMPONENT_TYPE_SHORT: {
-      std::int16_t v;
+      std::int16_t v = 0;
       std::memcpy(&v, p, 2);
       return normalized ? std::max(static_cast<float>(v) / 32767.0f, -1.0f) : static_cast<float>(v);
     }
     case TINYGLTF_COMPONENT_TYPE_UNSIGNED_SHORT: {
-      std::uint16_t v;
+      std::uint16_t v = 0;
       std::memcpy(&v, p, 2);
       return normalized ? static_cast<float>(v) / 65535.0f : static_cast<float>(v);
     }
