@@ -6,9 +6,11 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdint>
 #include <cstring>
 #include <random>
 #include <span>
+#include <utility>
 
 #include "softao/rasterizer.hpp"
 #include "softao/shade.hpp"
@@ -123,6 +125,24 @@ TEST_CASE("hierarchical Z leaves every buffer bit-identical to rasterizing witho
       INFO("simd " << static_cast<int>(simd) << " threads " << threads);
       require_identical(render(soup.scene, cam, 331, 203, threads, simd, false), reference);
       require_identical(render(soup.scene, cam, 331, 203, threads, simd, true), reference);
+    }
+  }
+}
+
+TEST_CASE("G-buffer planes start on a cache line, at any size", "[raster]") {
+  // The resolve streams whole groups of normals (non-temporal stores); a tile row is whole cache
+  // lines only when each plane starts on one (gbuffer.hpp's CacheLineAllocator).
+  const Soup soup = layered_soup(2);
+  const Camera cam = origin_camera(0.5, 20.0, 60.0);
+  for (const auto& [w, h] : {std::pair{1, 1}, std::pair{7, 3}, std::pair{333, 197}}) {
+    const GBuffer g = render(soup.scene, cam, w, h, 1, SimdRequest::kScalar, true);
+    INFO(w << "x" << h);
+    for (const void* plane :
+         {static_cast<const void*>(g.depth.data()), static_cast<const void*>(g.normal_x.data()),
+          static_cast<const void*>(g.normal_y.data()), static_cast<const void*>(g.normal_z.data()),
+          static_cast<const void*>(g.material.data()),
+          static_cast<const void*>(g.fragments.data())}) {
+      REQUIRE(reinterpret_cast<std::uintptr_t>(plane) % 64 == 0);
     }
   }
 }
