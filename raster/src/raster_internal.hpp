@@ -27,6 +27,13 @@ static_assert(kChunkTriangles * kMaxPiecesPerTriangle < 65536, "local ids are 16
 
 inline constexpr std::uint32_t kBackgroundId = 0xFFFFFFFFu;
 
+// The hierarchical Z's conservative depth bounds (the tile kernel's per-block DepthBound and
+// setup's per-piece depth_bound) add kDepthBoundSlack of the magnitudes involved, 16 times the
+// worst rounding of the float per-lane evaluation (a few operations at 2^-24 each), and
+// kDepthBoundFloor, an absolute term for flush-to-zero.
+inline constexpr double kDepthBoundSlack = 0x1p-20;
+inline constexpr double kDepthBoundFloor = 0x1p-100;
+
 // Vertex outcodes, computed per vertex by the transform kernel.
 enum Outcode : std::int32_t {
   kBehindNear = 1,     // w < near

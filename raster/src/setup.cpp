@@ -318,8 +318,8 @@ class ChunkBuilder {
   // Upper bound of every depth the tile kernels compute for a pixel the piece covers: the plane
   // is linear, so its exact value there is at most the largest vertex 1/w; the kernels' float
   // evaluation from a block or span origin up to 7 pixels outside the box adds a few roundings
-  // of at most 2^-24 of magnitudes below 1/w + 14 (|dx| + |dy|), which 2^-20 of the terms
-  // below covers (as the tile kernel's DepthBound); 2^-100 covers flush-to-zero. 1/w > 0, so
+  // of at most 2^-24 of magnitudes below 1/w + 14 (|dx| + |dy|), which kDepthBoundSlack of the
+  // terms below covers (as the tile kernel's DepthBound), plus kDepthBoundFloor. 1/w > 0, so
   // scaling by 1 + 2^-22 before rounding to the nearest float keeps the float above the bound.
   // NaN when the plane is: a NaN bound never skips anything. No branches: on sponza an exact
   // round-up with std::nextafter cost 42 instructions and a misprediction in three per piece.
@@ -332,7 +332,8 @@ class ChunkBuilder {
         static_cast<double>(std::bit_cast<float>(std::max(std::max(b0, b1), b2)));
     const double size = nearest + std::fabs(t.depth_dx) * (t.max_x - t.min_x + 16) +
                         std::fabs(t.depth_dy) * (t.max_y - t.min_y + 16);
-    return static_cast<float>((nearest + size * 0x1p-20 + 0x1p-100) * (1.0 + 0x1p-22));
+    return static_cast<float>((nearest + size * kDepthBoundSlack + kDepthBoundFloor) *
+                              (1.0 + 0x1p-22));
   }
 
   static std::int32_t min3(std::int32_t a, std::int32_t b, std::int32_t c) {
@@ -365,8 +366,8 @@ class ChunkBuilder {
   // Room for `more` pairs past pair_count_. scratch_pairs is never shrunk (its size is the
   // capacity here), so once grown a frame writes it through a plain pointer.
   void reserve_pairs(std::size_t more) {
-    if (pair_count_ + more <= pair_capacity_) {
-      [[likely]] return;
+    if (pair_count_ + more <= pair_capacity_) [[likely]] {
+      return;
     }
     chunk_.scratch_pairs.resize(
         std::max<std::size_t>({1024, 2 * pair_capacity_, pair_count_ + more}));

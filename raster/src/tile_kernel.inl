@@ -171,13 +171,12 @@ inline double magnitude(double v) {
   return v < 0.0 ? -v : v;  // NaN stays NaN, and a NaN bound never skips anything
 }
 
-// Upper bound of every depth the kernels compute for pixels [0, cols] × [0, rows] from a block or
-// span whose double plane value at pixel (0, 0) is `start`: the exact maximum plus 2^-20 of the
-// magnitudes involved. That is 16 times the worst rounding of the float per-lane evaluation (a
-// few operations at 2^-24 each), with slack for the kernel starting up to 16 pixels away from
-// where `start` was taken (its double rounding is below 2^-33 of those magnitudes) and an
-// absolute term for flush-to-zero.
-// Its terms that do not depend on `start` are kept, so the blocks of one piece compute them once.
+// Upper bound of every depth the kernels compute for pixels [0, cols] × [0, rows] from a block
+// whose double plane value at pixel (0, 0) is `start`: the exact maximum plus kDepthBoundSlack
+// of the magnitudes involved, with room for the kernel starting up to 16 pixels away from where
+// `start` was taken (its double rounding is below 2^-33 of those magnitudes), plus
+// kDepthBoundFloor. Its terms that do not depend on `start` are kept, so the blocks of one piece
+// compute them once. (Whole pieces use setup's depth_bound, from their vertices.)
 struct DepthBound {
   double reach = 0.0;                   // the plane's largest rise over the region
   double size_dx = 0.0, size_dy = 0.0;  // the slopes' magnitudes over the region plus the slack
@@ -189,7 +188,7 @@ struct DepthBound {
         size_dy(magnitude(dy) * (rows + 16)) {}
   double at(double start) const {
     const double size = magnitude(start) + size_dx + size_dy;
-    return start + reach + size * 0x1p-20 + 0x1p-100;
+    return start + reach + size * kDepthBoundSlack + kDepthBoundFloor;
   }
 };
 
