@@ -103,12 +103,12 @@ bool BakedAo::trace(const glm::dvec3& eye, const glm::dvec3& direction, double n
 Status BakedAo::compute(const Scene& scene, const Camera& camera, const GBuffer& gbuffer,
                         const Projection& projection, float /*radius*/, int /*samples*/,
                         std::vector<float>& ao) {
-  if (Status st = vertex_ao_detail::check_compute("--ao baked",
-                                                  prepared_ != nullptr && world_.scene() != nullptr,
-                                                  prepared_ == &scene, gbuffer, projection);
+  if (Status st = vertex_ao_detail::check_prepared(
+          "--ao baked", prepared_ != nullptr && world_.scene() != nullptr, prepared_ == &scene);
       !st) {
     return st;
   }
+  if (Status st = vertex_ao_detail::check_frame("--ao baked", gbuffer, projection); !st) return st;
   ao.assign(gbuffer.pixel_count(), 1.0f);
   const vertex_ao_detail::PixelRays rays(camera, projection, world_.origin());
   const int width = gbuffer.width;

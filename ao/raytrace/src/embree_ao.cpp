@@ -359,9 +359,8 @@ float EmbreeAo::pixel_ao(const SurfacePoint& surface, std::uint64_t pixel_index,
 Status EmbreeAo::compute(const Scene& scene, const Camera& camera, const GBuffer& gbuffer,
                          const Projection& projection, float radius, int samples,
                          std::vector<float>& ao) {
-  if (Status st = vertex_ao_detail::check_compute("raytrace",
-                                                  prepared_ != nullptr && scene_.scene != nullptr,
-                                                  prepared_ == &scene, gbuffer, projection);
+  if (Status st = vertex_ao_detail::check_prepared(
+          "raytrace", prepared_ != nullptr && scene_.scene != nullptr, prepared_ == &scene);
       !st) {
     return st;
   }
@@ -373,6 +372,7 @@ Status EmbreeAo::compute(const Scene& scene, const Camera& camera, const GBuffer
     return Status::error("raytrace: --samples must be in [1, " + std::to_string(kMaxSamples) +
                          "], got " + std::to_string(samples));
   }
+  if (Status st = vertex_ao_detail::check_frame("raytrace", gbuffer, projection); !st) return st;
   ao.assign(gbuffer.pixel_count(), 1.0f);
 
   // Eye and pixel rays in double, relative to the BVH origin.

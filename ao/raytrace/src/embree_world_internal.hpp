@@ -152,20 +152,26 @@ inline glm::dvec3 to_world(const glm::dmat4& world, const glm::vec3& p) {
 
 // ---- compute() of the screen-driven ray-traced passes (reference and --ao baked) -------------
 
-// The checks their compute() starts with; `who` prefixes each message.
-inline Status check_compute(const char* who, bool prepared, bool same_scene, const GBuffer& gbuffer,
-                            const Projection& projection) {
-  const std::string w(who);
-  if (!prepared) return Status::error(w + ": compute() called before prepare()");
+// The checks their compute() starts with (`who` prefixes each message): prepared, and for this
+// scene ...
+inline Status check_prepared(const char* who, bool prepared, bool same_scene) {
+  if (!prepared) return Status::error(std::string(who) + ": compute() called before prepare()");
   if (!same_scene) {
-    return Status::error(w + ": compute() called for a scene other than the prepared one");
+    return Status::error(std::string(who) +
+                         ": compute() called for a scene other than the prepared one");
   }
+  return Status();
+}
+
+// ... and a G-buffer with depth that matches the projection.
+inline Status check_frame(const char* who, const GBuffer& gbuffer, const Projection& projection) {
   const int width = gbuffer.width, height = gbuffer.height;
   if (width <= 0 || height <= 0 || gbuffer.depth.size() != gbuffer.pixel_count() ||
       projection.width != width || projection.height != height) {
-    return Status::error(w + ": G-buffer " + std::to_string(width) + "x" + std::to_string(height) +
-                         " does not match the projection " + std::to_string(projection.width) +
-                         "x" + std::to_string(projection.height) + " or its depth channel");
+    return Status::error(std::string(who) + ": G-buffer " + std::to_string(width) + "x" +
+                         std::to_string(height) + " does not match the projection " +
+                         std::to_string(projection.width) + "x" +
+                         std::to_string(projection.height) + " or its depth channel");
   }
   return Status();
 }
