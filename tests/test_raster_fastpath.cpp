@@ -129,6 +129,58 @@ TEST_CASE("hierarchical Z leaves every buffer bit-identical to rasterizing witho
   }
 }
 
+TEST_CASE("each tile draws its pieces nearest first, so ones hidden by a later piece are skipped",
+          "[raster]") {
+  // 300 small far triangles, then one screen-filling triangle in front of them all, submitted
+  // last.
+  // Drawn in submission order, the far ones would all be drawn first; drawn nearest first, the
+  // hierarchical Z hides every one of them whole.
+  std::mt19937 rng(11);
+  std::uniform_real_distribution<float> u(-1.0f, 1.0f);
+  Soup soup;
+  for (int t = 0; t < 300; ++t) {
+    const glm::vec3 c(u(rng) * 8.0f, u(rng) * 8.0f, -10.0f + u(rng));
+    soup.add(c, c + glm::vec3(0.6f, 0.1f, 0.2f), c + glm::vec3(0.1f, 0.7f, -0.2f));
+  }
+  const std::uint32_t front = static_cast<std::uint32_t>(soup.scene.materials.size());
+  soup.add({-30, -30, -2}, {90, -30, -2}, {-30, 90, -2});
+  const Camera cam = origin_camera(0.5, 20.0, 90.0);
+  for (SimdRequest simd : test::available_simd()) {
+    INFO("simd " << static_cast<int>(simd));
+    auto context = test::make_context(2, simd);
+    Rasterizer rasterizer(*context);
+    GBufferChannels channels;
+    channels.materials = true;
+    GBuffer g;
+    RasterStats stats;
+    REQUIRE(rasterizer.render(soup.scene, cam, 256, 192, channels, g, stats).ok());
+    for (std::uint16_t m : g.material) REQUIRE(m == front);
+    // The front triangle is binned to all 4 × 3 tiles; every other pair is a far triangle's, and
+    // all of them are hidden.
+    REQUIRE(stats.tile_pieces > 300 + 12);
+    REQUIRE(stats.tile_pieces_hidden == stats.tile_pieces - 12);
+  }
+}
+
+TEST_CASE("an exact depth tie goes to the piece submitted first", "[raster]") {
+  // Copies of one triangle share their order key, so the first submitted is drawn first and the
+  // strict depth test keeps it; the nearest-first order only breaks ties between different keys.
+  Soup soup;
+  const glm::vec3 a(-3, -2, -4), b(3, -2, -5), c(0, 3, -4.5f);
+  for (int copy = 0; copy < 3; ++copy) soup.add(a, b, c);
+  const Camera cam = origin_camera(0.5, 20.0, 90.0);
+  for (SimdRequest simd : test::available_simd()) {
+    const GBuffer g = render(soup.scene, cam, 97, 61, 2, simd, false);
+    std::size_t drawn = 0;
+    for (std::uint16_t m : g.material) {
+      if (m == kNoMaterial) continue;
+      ++drawn;
+      REQUIRE(m == 0);
+    }
+    REQUIRE(drawn > 500);
+  }
+}
+
 TEST_CASE("G-buffer planes start on a cache line, at any size", "[raster]") {
   // The resolve streams whole groups of normals (non-temporal stores); a tile row is whole cache
   // lines only when each plane starts on one (gbuffer.hpp's CacheLineAllocator).

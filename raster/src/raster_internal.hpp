@@ -87,12 +87,14 @@ struct TriangleAttributes {
 };
 
 // One chunk's setups and its bins: entries [bin_start[t], bin_start[t + 1]) of bin_items are the
-// chunk-local ids binned to tile t, in submission order.
+// chunk-local ids binned to tile t, in submission order (the tile then sorts them nearest first).
 // Cache-line aligned: neighbouring chunks are set up by different threads at once, and every
 // push_back writes the vector headers and counters held here (false sharing made binning on two
 // threads no faster than on one for scenes of many small instances).
 struct alignas(64) Chunk {
   std::vector<TriangleSetup> setups;  // [0, setup_count) are this frame's; never shrunk
+  // Per setup, its raster-order key (nearest_first_key of its depth_bound); sized like setups.
+  std::vector<std::uint16_t> order_keys;
   std::vector<TriangleAttributes> attributes;
   std::vector<std::uint32_t> bin_start;
   std::vector<std::uint16_t> bin_items;
@@ -154,7 +156,19 @@ struct ResolveOutputs {
 struct alignas(64) TileScratch {
   float inv_w[kTileSize * kTileSize];
   std::uint32_t ids[kTileSize * kTileSize];
+  // The tile's pieces in raster order (order_tile_pieces): key << 48 | chunk << 16 | local.
+  std::vector<std::uint64_t> order, order_swap;
+  // Piece–tile pairs this worker drew or skipped, and those the hierarchical Z hid whole.
+  std::uint64_t pieces = 0, pieces_hidden = 0;
 };
+
+// Raster order within a tile: nearest first, so the hierarchical Z hides what lies behind. The
+// key is the top 16 bits of a piece's depth_bound (its largest 1/w, > 0), complemented: 8
+// exponent and 7 mantissa bits, steps of under 1% in depth. A fixed function of the piece, so
+// two pieces keep one relative order in every tile they share.
+inline std::uint16_t nearest_first_key(std::uint32_t depth_bound_bits) {
+  return static_cast<std::uint16_t>(~(depth_bound_bits >> 16));
+}
 
 // Kernel entry points, one set per instruction set (tile_kernel_scalar.cpp, _avx2.cpp and
 // _avx512.cpp, the last with two pixel rows per 16-lane vector).

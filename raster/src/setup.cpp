@@ -99,6 +99,7 @@ class ChunkBuilder {
         tiles_x_(frame.tiles_x),
         attributes_(frame.attributes),
         setups_(chunk.setups.data()),
+        order_keys_(chunk.order_keys.data()),
         setup_capacity_(chunk.setups.size()),
         pairs_(chunk.scratch_pairs.data()),
         pair_capacity_(chunk.scratch_pairs.size()) {}
@@ -310,6 +311,7 @@ class ChunkBuilder {
     }
     if (local == setup_capacity_) grow_setups();
     store_streaming(setups_ + local, t);
+    order_keys_[local] = nearest_first_key(std::bit_cast<std::uint32_t>(t.depth_bound));
     setup_count_ = local + 1;
     if (attributes_) chunk_.attributes.push_back(make_attributes(vertex, material));
     return true;
@@ -377,7 +379,9 @@ class ChunkBuilder {
 
   [[gnu::noinline]] void grow_setups() {
     chunk_.setups.resize(std::max<std::size_t>(256, 2 * setup_capacity_));
+    chunk_.order_keys.resize(chunk_.setups.size());
     setups_ = chunk_.setups.data();
+    order_keys_ = chunk_.order_keys.data();
     setup_capacity_ = chunk_.setups.size();
   }
 
@@ -409,6 +413,7 @@ class ChunkBuilder {
   const bool attributes_;
   // The chunk's setups: [0, setup_count_) written, setup_capacity_ = setups.size().
   TriangleSetup* setups_;
+  std::uint16_t* order_keys_;  // sized like setups
   std::size_t setup_capacity_;
   std::size_t setup_count_ = 0;
   // The chunk's scratch pairs: [0, pair_count_) written, pair_capacity_ = scratch_pairs.size().

@@ -700,7 +700,51 @@ inline void reduce_tile(const TileView* view, const float* resolved_depth, int w
 
 // ---- tile stage ---------------------------------------------------------------------------
 
-inline constexpr std::uint32_t kPrefetchAhead = 4;  // bin entries; 2.3% off the tile stage
+inline constexpr std::size_t kPrefetchAhead = 4;  // pieces; 2.3% off the tile stage
+
+// The tile's pieces from every chunk's bin, into scratch.order sorted nearest first by their
+// order keys (nearest_first_key), ties in submission order: a stable two-pass radix sort on
+// the 16-bit key. Returns how many. Visibility does not depend on the order (the strict `>`
+// keeps the largest 1/w), except which of two pieces wins an exact tie, and the order is a
+// function of the tile's pieces alone, so it is the same for any thread count.
+inline std::size_t order_tile_pieces(const std::vector<Chunk>& chunks, int tile,
+                                     TileScratch& scratch) {
+  std::size_t count = 0;
+  for (const Chunk& chunk : chunks) count += chunk.bin_start[tile + 1] - chunk.bin_start[tile];
+  if (count == 0) return 0;
+  scratch.order.resize(count);
+  scratch.order_swap.resize(count);
+  std::uint64_t* in = scratch.order.data();
+  std::uint32_t low[257] = {}, high[257] = {};
+  std::size_t n = 0;
+  for (std::size_t c = 0; c < chunks.size(); ++c) {
+    const Chunk& chunk = chunks[c];
+    const std::uint32_t end = chunk.bin_start[tile + 1];
+    for (std::uint32_t k = chunk.bin_start[tile]; k < end; ++k) {
+      const std::uint16_t local = chunk.bin_items[k];
+      const std::uint16_t key = chunk.order_keys[local];
+      ++low[(key & 0xFF) + 1];
+      ++high[(key >> 8) + 1];
+      in[n++] = (std::uint64_t{key} << 48) | (std::uint64_t{c} << 16) | local;
+    }
+  }
+  if (count < 2) return count;
+  for (int d = 0; d < 256; ++d) {
+    low[d + 1] += low[d];
+    high[d + 1] += high[d];
+  }
+  std::uint64_t* out = scratch.order_swap.data();
+  for (std::size_t i = 0; i < count; ++i) out[low[(in[i] >> 48) & 0xFF]++] = in[i];
+  for (std::size_t i = 0; i < count; ++i) in[high[out[i] >> 56]++] = out[i];
+  return count;
+}
+
+inline const TriangleSetup& piece_setup(const std::vector<Chunk>& chunks, std::uint64_t entry) {
+  return chunks[(entry >> 16) & 0xFFFFFFFFu].setups[entry & 0xFFFF];
+}
+inline std::uint32_t piece_id(const std::vector<Chunk>& chunks, std::uint64_t entry) {
+  return chunks[(entry >> 16) & 0xFFFFFFFFu].first_id + static_cast<std::uint32_t>(entry & 0xFFFF);
+}
 
 template <bool kCountFragments>
 inline void raster_tile(const std::vector<Chunk>& chunks, int tx, int ty, RasterTargets& targets,
@@ -708,12 +752,9 @@ inline void raster_tile(const std::vector<Chunk>& chunks, int tx, int ty, Raster
                         const ResolveOutputs& out) {
   const int tile = ty * targets.tiles_x + tx;
   const int tile_x0 = tx * kTileSize, tile_y0 = ty * kTileSize;
-  bool any_triangle = false;
-  for (const Chunk& chunk : chunks) {
-    if (chunk.bin_start[tile + 1] != chunk.bin_start[tile]) any_triangle = true;
-  }
-  targets.tile_written[tile] = any_triangle ? 1 : 0;
-  if (!any_triangle) {  // empty tiles cost nothing but writing their background
+  const std::size_t count = order_tile_pieces(chunks, tile, scratch);
+  targets.tile_written[tile] = count != 0 ? 1 : 0;
+  if (count == 0) {  // empty tiles cost nothing but writing their background
     resolve_tile(nullptr, targets, attributes, tx, ty, out);
     if (out.reduced != nullptr) {
       reduce_tile(nullptr, out.depth, targets.width, attributes, *out.reduced, tx, ty);
@@ -748,37 +789,38 @@ inline void raster_tile(const std::vector<Chunk>& chunks, int tx, int ty, Raster
   }
   TileHiZ hiz;
   hiz_clear(hiz, tile_x0, tile_y0, clear_depth);
-  for (const Chunk& chunk : chunks) {
-    const std::uint32_t end = chunk.bin_start[tile + 1];
-    for (std::uint32_t k = chunk.bin_start[tile]; k < end; ++k) {
-      // A bin's setups are scattered over its chunk (96 bytes each, 25 MB on sponza), and the
-      // first load of one was the kernel's hottest instruction: fetch four pieces ahead.
-      if (k + kPrefetchAhead < end) {
-        const auto* ahead =
-            reinterpret_cast<const char*>(&chunk.setups[chunk.bin_items[k + kPrefetchAhead]]);
-        __builtin_prefetch(ahead);
-        __builtin_prefetch(ahead + 64);
-      }
-      const std::uint16_t local = chunk.bin_items[k];
-      const TriangleSetup& t = chunk.setups[local];
-      const int x0 = t.min_x > tile_x0 ? t.min_x : tile_x0;
-      const int y0 = t.min_y > tile_y0 ? t.min_y : tile_y0;
-      const int x1 = t.max_x < tile_x0 + kTileSize - 1 ? t.max_x : tile_x0 + kTileSize - 1;
-      const int y1 = t.max_y < tile_y0 + kTileSize - 1 ? t.max_y : tile_y0 + kTileSize - 1;
-      const std::uint32_t id = chunk.first_id + local;
-      // Fragment counts include hidden pixels, so only the plain kernel uses the hierarchical Z.
-      if constexpr (!kCountFragments) {
-        if (hiz_occluded(hiz, view, t, x0, y0, x1, y1)) continue;
-      }
-      if (t.narrow) {
-        // At most 8 pixels wide: one 8-pixel span per row, kept inside this tile.
-        const int span_x =
-            x0 < tile_x0 + kTileSize - kBlockSize ? x0 : tile_x0 + kTileSize - kBlockSize;
-        raster_span_rows<kCountFragments>(t, span_x, x0, x1, y0, y1, id, view, hiz);
+  scratch.pieces += count;
+  const std::uint64_t* order = scratch.order.data();
+  for (std::size_t k = 0; k < count; ++k) {
+    // Setups are scattered over their chunks (96 bytes each, 25 MB on sponza), and the first
+    // load of one was the kernel's hottest instruction: fetch a few pieces ahead.
+    if (k + kPrefetchAhead < count) {
+      const auto* ahead =
+          reinterpret_cast<const char*>(&piece_setup(chunks, order[k + kPrefetchAhead]));
+      __builtin_prefetch(ahead);
+      __builtin_prefetch(ahead + 64);
+    }
+    const TriangleSetup& t = piece_setup(chunks, order[k]);
+    const std::uint32_t id = piece_id(chunks, order[k]);
+    const int x0 = t.min_x > tile_x0 ? t.min_x : tile_x0;
+    const int y0 = t.min_y > tile_y0 ? t.min_y : tile_y0;
+    const int x1 = t.max_x < tile_x0 + kTileSize - 1 ? t.max_x : tile_x0 + kTileSize - 1;
+    const int y1 = t.max_y < tile_y0 + kTileSize - 1 ? t.max_y : tile_y0 + kTileSize - 1;
+    // Fragment counts include hidden pixels, so only the plain kernel uses the hierarchical Z.
+    if constexpr (!kCountFragments) {
+      if (hiz_occluded(hiz, view, t, x0, y0, x1, y1)) {
+        ++scratch.pieces_hidden;
         continue;
       }
-      raster_blocks<kCountFragments>(t, x0, x1, y0, y1, id, view, hiz);
     }
+    if (t.narrow) {
+      // At most 8 pixels wide: one 8-pixel span per row, kept inside this tile.
+      const int span_x =
+          x0 < tile_x0 + kTileSize - kBlockSize ? x0 : tile_x0 + kTileSize - kBlockSize;
+      raster_span_rows<kCountFragments>(t, span_x, x0, x1, y0, y1, id, view, hiz);
+      continue;
+    }
+    raster_blocks<kCountFragments>(t, x0, x1, y0, y1, id, view, hiz);
   }
   // Resolved while the tile is still in cache.
   resolve_tile(&view, targets, attributes, tx, ty, out);

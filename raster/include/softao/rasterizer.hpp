@@ -5,8 +5,8 @@
 //   2. setup/bin  — per fixed-size chunk of triangles (the split never depends on the thread
 //                   count): near/far and guard-band clipping, back-face culling, snapping to
 //                   8-bit sub-pixel fixed point, then binning into 64×64 tiles
-//   3. raster     — per tile: each chunk's bin in submission order, 8×8 blocks with trivial
-//                   accept/reject, 8-pixel rows with exact integer edge functions (top-left
+//   3. raster     — per tile: its pieces nearest first (hierarchical Z then hides what lies
+//                   behind), 8×8 blocks with trivial accept/reject, 8-pixel rows with exact integer edge functions (top-left
 //                   rule) and an early reverse depth test on 1/w
 //   4. resolve    — per tile, right after its raster step while it is in cache: linear depth,
 //                   and only the requested channels (normals, materials); on request, after
@@ -31,6 +31,8 @@ struct RasterStats {
   std::uint64_t triangles_rasterized = 0;  // binned pieces after culling and clipping
   std::uint64_t triangles_dropped = 0;     // degenerate or non-finite
   std::uint64_t triangles_culled = 0;      // back-facing or outside the view
+  std::uint64_t tile_pieces = 0;           // (piece, tile) pairs binned
+  std::uint64_t tile_pieces_hidden = 0;    // of those, skipped whole by the hierarchical Z
   double transform_ms = 0.0;
   double bin_ms = 0.0;      // setup + clipping + binning
   double raster_ms = 0.0;   // tile rasterization, each tile's resolve included
