@@ -64,10 +64,11 @@ struct Soup {
   }
 };
 
-// Layers of overlapping triangles, drawn front to back and back to front, so the hierarchical
-// Z has hidden blocks to skip; some layers sit 1 ulp of 1/w in front of one already drawn, and
-// some are exact copies (ties, which the strict test rejects).
-Soup layered_soup(unsigned seed) {
+// Layers of overlapping triangles, submitted front to back and back to front, so the
+// hierarchical Z has hidden blocks to skip; some layers sit 1 ulp of 1/w in front of one already
+// drawn, and some are exact copies (ties, which the strict test rejects). With `planes`, three
+// screen-filling planes come last; the nearest hides everything, so each tile stops early.
+Soup layered_soup(unsigned seed, bool planes = true) {
   std::mt19937 rng(seed);
   std::uniform_real_distribution<float> u(-1.0f, 1.0f);
   Soup soup;
@@ -92,6 +93,7 @@ Soup layered_soup(unsigned seed) {
       }
     }
   }
+  if (!planes) return soup;
   // A few screen-filling planes, the nearest last, over everything.
   for (float z : {-12.0f, -3.0f, -1.5f}) {
     soup.add({-40, -40, z}, {40, -40, z}, {0, 40, z});
@@ -113,13 +115,16 @@ glm::vec3 face_normal(const glm::vec3* c) {
 
 TEST_CASE("hierarchical Z leaves every buffer bit-identical to rasterizing without it",
           "[raster][threads]") {
-  const Soup soup = layered_soup(5);
+  const bool planes = GENERATE(true, false);
+  INFO("planes " << planes);
+  const Soup soup = layered_soup(5, planes);
   const Camera cam = origin_camera(0.5, 20.0, 60.0);
   // Fragment counting turns the hierarchical Z off (hidden pixels are counted too).
   const GBuffer reference = render(soup.scene, cam, 331, 203, 1, SimdRequest::kScalar, true);
   std::size_t covered = 0;
   for (float d : reference.depth) covered += d > 0.0f;
-  REQUIRE(covered == reference.pixel_count());
+  if (planes) REQUIRE(covered == reference.pixel_count());
+  if (!planes) REQUIRE(covered > reference.pixel_count() / 2);
   for (SimdRequest simd : test::available_simd()) {
     for (int threads : {1, 2, 7}) {
       INFO("simd " << static_cast<int>(simd) << " threads " << threads);

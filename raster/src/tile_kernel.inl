@@ -207,6 +207,37 @@ inline bool hiz_occluded(TileHiZ& hiz, const TileView& view, const TriangleSetup
   return true;
 }
 
+// The largest depth_bound a piece with order key `key` (nearest_first_key) can have: its bits
+// with the 16 the key drops all set. -1 (no bound) for keys of negative, infinite or NaN bounds.
+inline float key_bound(std::uint16_t key) {
+  const std::uint32_t high = static_cast<std::uint16_t>(~key);
+  if (high >= 0x7F80u) return -1.0f;
+  return std::bit_cast<float>((high << 16) | 0xFFFFu);
+}
+
+// True when every block in `blocks` (a bit per block) provably stores depths of at least
+// `bound`. Stored 1/w only grows, so once true it stays true for the rest of the tile.
+inline bool hiz_covers(TileHiZ& hiz, const TileView& view, std::uint64_t blocks, float bound) {
+  if (!(bound >= 0.0f)) return false;
+  for (; blocks != 0; blocks &= blocks - 1) {
+    if (!(bound <= hiz_block(hiz, view, __builtin_ctzll(blocks)))) return false;
+  }
+  return true;
+}
+
+// The blocks of tile (tile_x0, tile_y0) that hold image pixels: every piece's clamped box lies
+// in them.
+inline std::uint64_t image_blocks(int tile_x0, int tile_y0, int width, int height) {
+  const int cols = (width - tile_x0 + kBlockSize - 1) / kBlockSize;
+  const int rows = (height - tile_y0 + kBlockSize - 1) / kBlockSize;
+  const int bx = cols < kBlocksPerSide ? cols : kBlocksPerSide;
+  const int by = rows < kBlocksPerSide ? rows : kBlocksPerSide;
+  const std::uint64_t row = bx == kBlocksPerSide ? 0xFFu : (std::uint64_t{1} << bx) - 1;
+  std::uint64_t mask = 0;
+  for (int y = 0; y < by; ++y) mask |= row << (y * kBlocksPerSide);
+  return mask;
+}
+
 // ---- tile rasterization ---------------------------------------------------------------------
 
 // The three edges' int64 values at the walked block's origin, stepped by additions from block to
@@ -791,7 +822,18 @@ inline void raster_tile(const std::vector<Chunk>& chunks, int tx, int ty, Raster
   hiz_clear(hiz, tile_x0, tile_y0, clear_depth);
   scratch.pieces += count;
   const std::uint64_t* order = scratch.order.data();
+  const std::uint64_t tile_blocks = image_blocks(tile_x0, tile_y0, targets.width, targets.height);
   for (std::size_t k = 0; k < count; ++k) {
+    // Nearest first: once the whole tile lies in front of piece k's bound, every later piece is
+    // hidden too (their bounds are no larger). Tried at k = 8, 16, 32, ... and every 64th.
+    if constexpr (!kCountFragments) {
+      if (k >= 8 && ((k & (k - 1)) == 0 || (k & 63) == 0) &&
+          hiz_covers(hiz, view, tile_blocks,
+                     key_bound(static_cast<std::uint16_t>(order[k] >> 48)))) {
+        scratch.pieces_hidden += count - k;
+        break;
+      }
+    }
     // Setups are scattered over their chunks (96 bytes each, 25 MB on sponza), and the first
     // load of one was the kernel's hottest instruction: fetch a few pieces ahead.
     if (k + kPrefetchAhead < count) {

@@ -1,4 +1,5 @@
 // softao — rasterizer kernels, avx512 build of tile_kernel.inl.
+#include <bit>
 #include <cstdint>
 #include <type_traits>
 #include <vector>

@@ -1,4 +1,5 @@
 // softao — rasterizer kernels, scalar build of tile_kernel.inl.
+#include <bit>
 #include <cstdint>
 #include <type_traits>
 #include <vector>
