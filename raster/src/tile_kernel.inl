@@ -669,7 +669,7 @@ inline void reduced_group(const Rows& rows, const FlatAttributes& attributes,
   store(out.depth + o, select(found, nearest, zero));
   if (out.normal_x != nullptr) {
     vfloat a[4];
-    gather_records4(attributes.records.data(), chosen, found, a);
+    fetch_attributes(attributes, chosen, found, a);  // one broadcast record where all agree
     store(out.normal_x + o, a[0]);
     store(out.normal_y + o, a[1]);
     store(out.normal_z + o, a[2]);
@@ -731,7 +731,78 @@ inline void reduce_tile(const TileView* view, const float* resolved_depth, int w
 
 // ---- tile stage ---------------------------------------------------------------------------
 
+// The cache lines a tile's resolve and reduction will store to with ordinary stores, fetched
+// for writing a few at a time while the tile's pieces are drawn, so that each line's
+// read-for-ownership overlaps the drawing instead of stalling the stores. Only when the tile
+// also fills a reduced G-buffer (full-resolution depth plus the reduced planes): sponza 1080p,
+// tiles −5 to −8% at half and quarter resolution; at full resolution, where the normals are
+// streamed and only depth would be fetched, it measured 4% slower (benchmarks/NOTES.md).
+class OutputPrefetch {
+ public:
+  void add(const float* first_row, std::size_t stride, int rows, int row_floats) {
+    if (regions_ == kMaxRegions || rows <= 0 || row_floats <= 0) return;
+    Region& r = region_[regions_++];
+    const auto begin = reinterpret_cast<std::uintptr_t>(first_row);
+    const auto end = begin + static_cast<std::uintptr_t>(row_floats) * sizeof(float);
+    r.first = reinterpret_cast<const char*>(begin & ~std::uintptr_t{63});
+    r.lines =
+        static_cast<int>(((end + 63) & ~std::uintptr_t{63}) - (begin & ~std::uintptr_t{63})) / 64;
+    r.stride = stride * sizeof(float);
+    r.rows = rows;
+  }
+  // Fetches the next `count` lines.
+  void step(int count) {
+    for (; count > 0 && region_index_ < regions_; --count) {
+      const Region& r = region_[region_index_];
+      __builtin_prefetch(r.first + static_cast<std::size_t>(row_) * r.stride + 64 * line_, 1);
+      if (++line_ == r.lines) {
+        line_ = 0;
+        if (++row_ == r.rows) {
+          row_ = 0;
+          ++region_index_;
+        }
+      }
+    }
+  }
+
+ private:
+  struct Region {
+    const char* first = nullptr;
+    std::size_t stride = 0;  // bytes
+    int rows = 0, lines = 0;
+  };
+  static constexpr int kMaxRegions = 5;
+  Region region_[kMaxRegions];
+  int regions_ = 0, region_index_ = 0, row_ = 0, line_ = 0;
+};
+
+inline OutputPrefetch output_prefetch(const RasterTargets& targets, const ResolveOutputs& out,
+                                      int tx, int ty) {
+  OutputPrefetch p;
+  const int width = targets.width;
+  const int x0 = tx * kTileSize, y0 = ty * kTileSize;
+  const int cols = (x0 + kTileSize < width ? x0 + kTileSize : width) - x0;
+  const int rows = (y0 + kTileSize < targets.height ? y0 + kTileSize : targets.height) - y0;
+  if (out.reduced == nullptr) return p;
+  p.add(out.depth + static_cast<std::size_t>(y0) * width + x0, static_cast<std::size_t>(width),
+        rows, cols);
+  const ReducedOutputs& r = *out.reduced;
+  const int f = r.factor, per_tile = kTileSize / f;
+  const int rx = tx * per_tile, ry = ty * per_tile;
+  const int rcols = (rx + per_tile < r.width ? rx + per_tile : r.width) - rx;
+  const int rrows = (ry + per_tile < r.height ? ry + per_tile : r.height) - ry;
+  const std::size_t at = static_cast<std::size_t>(ry) * r.width + rx;
+  p.add(r.depth + at, static_cast<std::size_t>(r.width), rrows, rcols);
+  if (r.normal_x != nullptr) {
+    p.add(r.normal_x + at, static_cast<std::size_t>(r.width), rrows, rcols);
+    p.add(r.normal_y + at, static_cast<std::size_t>(r.width), rrows, rcols);
+    p.add(r.normal_z + at, static_cast<std::size_t>(r.width), rrows, rcols);
+  }
+  return p;
+}
+
 inline constexpr std::size_t kPrefetchAhead = 4;  // pieces; 2.3% off the tile stage
+inline constexpr int kOutputLinesPerPiece = 4;    // see OutputPrefetch; 2 and 8 no better
 
 // The tile's pieces from every chunk's bin, into scratch.order sorted nearest first by their
 // order keys (nearest_first_key), ties in submission order: a stable two-pass radix sort on
@@ -823,7 +894,9 @@ inline void raster_tile(const std::vector<Chunk>& chunks, int tx, int ty, Raster
   scratch.pieces += count;
   const std::uint64_t* order = scratch.order.data();
   const std::uint64_t tile_blocks = image_blocks(tile_x0, tile_y0, targets.width, targets.height);
+  OutputPrefetch prefetch_out = output_prefetch(targets, out, tx, ty);
   for (std::size_t k = 0; k < count; ++k) {
+    prefetch_out.step(kOutputLinesPerPiece);
     // Nearest first: once the whole tile lies in front of piece k's bound, every later piece is
     // hidden too (their bounds are no larger). Tried at k = 8, 16, 32, ... and every 64th.
     if constexpr (!kCountFragments) {
