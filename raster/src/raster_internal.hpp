@@ -87,7 +87,8 @@ struct TriangleAttributes {
 };
 
 // One chunk's setups and its bins: entries [bin_start[t], bin_start[t + 1]) of bin_items are the
-// chunk-local ids binned to tile t, in submission order (the tile then sorts them nearest first).
+// pieces binned to tile t, in submission order, as order key << 16 | chunk-local id (the tile
+// then sorts them nearest first).
 // Cache-line aligned: neighbouring chunks are set up by different threads at once, and every
 // push_back writes the vector headers and counters held here (false sharing made binning on two
 // threads no faster than on one for scenes of many small instances).
@@ -97,7 +98,7 @@ struct alignas(64) Chunk {
   std::vector<std::uint16_t> order_keys;
   std::vector<TriangleAttributes> attributes;
   std::vector<std::uint32_t> bin_start;
-  std::vector<std::uint16_t> bin_items;
+  std::vector<std::uint32_t> bin_items;
   std::vector<std::uint32_t> scratch_pairs;  // (tile << 16 | local) before the counting sort
   std::vector<std::uint32_t> scratch_cursor;
   std::size_t setup_count = 0;
@@ -164,8 +165,9 @@ struct alignas(64) TileScratch {
 
 // Raster order within a tile: nearest first, so the hierarchical Z hides what lies behind. The
 // key is the top 16 bits of a piece's depth_bound (its largest 1/w, > 0), complemented: 8
-// exponent and 7 mantissa bits, steps of under 1% in depth. A fixed function of the piece, so
-// two pieces keep one relative order in every tile they share.
+// exponent and 7 mantissa bits, steps of under 1% in depth (an 8-bit key of whole octaves hid
+// 15% fewer pairs on sponza). A fixed function of the piece, so two pieces keep one relative
+// order in every tile they share.
 inline std::uint16_t nearest_first_key(std::uint32_t depth_bound_bits) {
   return static_cast<std::uint16_t>(~(depth_bound_bits >> 16));
 }

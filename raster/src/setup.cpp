@@ -456,8 +456,10 @@ void setup_and_bin_chunk(const SetupFrame& frame, std::size_t first, std::size_t
   chunk.bin_items.resize(pair_count);
   std::vector<std::uint32_t>& cursor = chunk.scratch_cursor;
   cursor.assign(chunk.bin_start.begin(), chunk.bin_start.end() - 1);
+  const std::uint16_t* keys = chunk.order_keys.data();
   for (std::size_t p = 0; p < pair_count; ++p) {
-    chunk.bin_items[cursor[pairs[p] >> 16]++] = static_cast<std::uint16_t>(pairs[p] & 0xFFFF);
+    const std::uint32_t local = pairs[p] & 0xFFFF;
+    chunk.bin_items[cursor[pairs[p] >> 16]++] = (std::uint32_t{keys[local]} << 16) | local;
   }
 #if defined(__SSE2__)
   _mm_sfence();  // the streamed setups are visible before the tile stage reads them

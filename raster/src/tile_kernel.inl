@@ -805,10 +805,11 @@ inline constexpr std::size_t kPrefetchAhead = 4;  // pieces; 2.3% off the tile s
 inline constexpr int kOutputLinesPerPiece = 4;    // see OutputPrefetch; 2 and 8 no better
 
 // The tile's pieces from every chunk's bin, into scratch.order sorted nearest first by their
-// order keys (nearest_first_key), ties in submission order: a stable two-pass radix sort on
-// the 16-bit key. Returns how many. Visibility does not depend on the order (the strict `>`
-// keeps the largest 1/w), except which of two pieces wins an exact tie, and the order is a
-// function of the tile's pieces alone, so it is the same for any thread count.
+// order keys (nearest_first_key, carried in the bin items), ties in submission order: a stable
+// two-pass radix sort on the 16-bit key. Each entry is key << 48 | chunk << 16 | local.
+// Returns how many. Visibility does not depend on the order (the strict `>` keeps the largest
+// 1/w), except which of two pieces wins an exact tie, and the order is a function of the
+// tile's pieces alone, so it is the same for any thread count.
 inline std::size_t order_tile_pieces(const std::vector<Chunk>& chunks, int tile,
                                      TileScratch& scratch) {
   std::size_t count = 0;
@@ -823,11 +824,10 @@ inline std::size_t order_tile_pieces(const std::vector<Chunk>& chunks, int tile,
     const Chunk& chunk = chunks[c];
     const std::uint32_t end = chunk.bin_start[tile + 1];
     for (std::uint32_t k = chunk.bin_start[tile]; k < end; ++k) {
-      const std::uint16_t local = chunk.bin_items[k];
-      const std::uint16_t key = chunk.order_keys[local];
-      ++low[(key & 0xFF) + 1];
-      ++high[(key >> 8) + 1];
-      in[n++] = (std::uint64_t{key} << 48) | (std::uint64_t{c} << 16) | local;
+      const std::uint32_t item = chunk.bin_items[k];  // key << 16 | local
+      ++low[((item >> 16) & 0xFF) + 1];
+      ++high[(item >> 24) + 1];
+      in[n++] = (std::uint64_t{item >> 16} << 48) | (std::uint64_t{c} << 16) | (item & 0xFFFF);
     }
   }
   if (count < 2) return count;
