@@ -136,16 +136,16 @@ TEST_CASE("hierarchical Z leaves every buffer bit-identical to rasterizing witho
 
 TEST_CASE("each tile draws its pieces nearest first, so ones hidden by a later piece are skipped",
           "[raster]") {
-  // 300 small far triangles, then one screen-filling triangle in front of them all, submitted
-  // last.
+  // 600 small far triangles over the whole view, then one screen-filling triangle in front of
+  // them all, submitted last.
   // Drawn in submission order, the far ones would all be drawn first; drawn nearest first, the
   // hierarchical Z hides every one of them whole.
   std::mt19937 rng(11);
   std::uniform_real_distribution<float> u(-1.0f, 1.0f);
   Soup soup;
-  for (int t = 0; t < 300; ++t) {
-    const glm::vec3 c(u(rng) * 8.0f, u(rng) * 8.0f, -10.0f + u(rng));
-    soup.add(c, c + glm::vec3(0.6f, 0.1f, 0.2f), c + glm::vec3(0.1f, 0.7f, -0.2f));
+  for (int t = 0; t < 600; ++t) {
+    const glm::vec3 c(u(rng) * 14.0f, u(rng) * 11.0f, -10.0f + u(rng));
+    soup.add(c, c + glm::vec3(2.0f, 0.3f, 0.2f), c + glm::vec3(0.3f, 2.1f, -0.2f));
   }
   const std::uint32_t front = static_cast<std::uint32_t>(soup.scene.materials.size());
   soup.add({-30, -30, -2}, {90, -30, -2}, {-30, 90, -2});
@@ -162,8 +162,35 @@ TEST_CASE("each tile draws its pieces nearest first, so ones hidden by a later p
     for (std::uint16_t m : g.material) REQUIRE(m == front);
     // The front triangle is binned to all 4 × 3 tiles; every other pair is a far triangle's, and
     // all of them are hidden.
-    REQUIRE(stats.tile_pieces > 300 + 12);
+    REQUIRE(stats.tile_pieces > 600 + 12);
+    REQUIRE(stats.tiles_nearest_first == 12);  // their boxes overlap several times over
     REQUIRE(stats.tile_pieces_hidden == stats.tile_pieces - 12);
+  }
+}
+
+TEST_CASE("tiles whose pieces barely overlap keep submission order", "[raster]") {
+  // A sparse grid of small triangles, each tile's boxes covering a fraction of it: sorting them
+  // would cost more than it could hide, so no tile sorts, and the buffers are those of the
+  // counting kernel (which never skips anything).
+  Soup soup;
+  for (int i = 0; i < 40; ++i) {
+    const glm::vec3 c(-6.0f + 0.3f * static_cast<float>(i % 40),
+                      -3.0f + 0.15f * static_cast<float>(i), -10.0f);
+    soup.add(c, c + glm::vec3(0.2f, 0.0f, 0.0f), c + glm::vec3(0.0f, 0.2f, 0.1f));
+  }
+  const Camera cam = origin_camera(0.5, 20.0, 90.0);
+  for (SimdRequest simd : test::available_simd()) {
+    INFO("simd " << static_cast<int>(simd));
+    auto context = test::make_context(2, simd);
+    Rasterizer rasterizer(*context);
+    GBufferChannels channels;
+    channels.normals = channels.materials = true;
+    GBuffer g;
+    RasterStats stats;
+    REQUIRE(rasterizer.render(soup.scene, cam, 256, 192, channels, g, stats).ok());
+    REQUIRE(stats.tile_pieces >= 40);
+    REQUIRE(stats.tiles_nearest_first == 0);
+    require_identical(g, render(soup.scene, cam, 256, 192, 1, SimdRequest::kScalar, true));
   }
 }
 

@@ -193,6 +193,7 @@ std::string stats_to_json(const RunStats& stats, const RenderOptions& options) {
       .integer("triangles_culled", stats.counts.triangles_culled)
       .integer("tile_pieces", stats.counts.tile_pieces)
       .integer("tile_pieces_hidden", stats.counts.tile_pieces_hidden)
+      .integer("tiles_nearest_first", stats.counts.tiles_nearest_first)
       .raw("raster_stages", stages.finish())
       .ms("ao_upsample_ms", median_of(frames, [](const auto& f) { return f.ao_upsample_ms; }))
       .ms("load_ms", stats.load_ms)

@@ -99,9 +99,15 @@ struct alignas(64) Chunk {
   std::vector<TriangleAttributes> attributes;
   std::vector<std::uint32_t> bin_start;
   std::vector<std::uint32_t> bin_items;
+  // Per tile, the summed pixel area of its pieces' boxes within the tile: the tile's overdraw
+  // estimate, which decides whether it draws nearest first (raster_tile).
+  std::vector<std::uint32_t> bin_area;
   std::vector<std::uint32_t> scratch_pairs;  // (tile << 16 | local) before the counting sort
   std::vector<std::uint32_t> scratch_cursor;
   std::size_t setup_count = 0;
+  // The tiles its pieces are binned to lie in [tile_x0, tile_x1] × [tile_y0, tile_y1] (empty when
+  // x0 > x1), so a tile skips the chunks that cannot hold any of its pieces.
+  int tile_x0 = 0, tile_x1 = -1, tile_y0 = 0, tile_y1 = -1;
   std::uint64_t rasterized = 0, dropped = 0, culled = 0;
   std::uint32_t first_id = 0;  // global id of setups[0]: ids are dense over the frame
 };
@@ -161,6 +167,7 @@ struct alignas(64) TileScratch {
   std::vector<std::uint64_t> order, order_swap;
   // Piece–tile pairs this worker drew or skipped, and those the hierarchical Z hid whole.
   std::uint64_t pieces = 0, pieces_hidden = 0;
+  std::uint64_t tiles_nearest_first = 0;  // tiles this worker sorted (order_tile_pieces)
 };
 
 // Raster order within a tile: nearest first, so the hierarchical Z hides what lies behind. The

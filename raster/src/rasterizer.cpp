@@ -381,7 +381,7 @@ Status Rasterizer::render(const Scene& scene, const Camera& camera, int width, i
   // Tile columns of one row are adjacent in memory; dynamic scheduling balances busy tiles. Each
   // tile is resolved into `out` as soon as it is rasterized, while it is still in cache.
   im.tile_scratch.resize(static_cast<std::size_t>(im.context.threads()));
-  for (TileScratch& s : im.tile_scratch) s.pieces = s.pieces_hidden = 0;
+  for (TileScratch& s : im.tile_scratch) s.pieces = s.pieces_hidden = s.tiles_nearest_first = 0;
   im.context.pool().parallel_for(t.tile_written.size(), [&](std::size_t tile, int worker) {
     const int tx = static_cast<int>(tile % t.tiles_x), ty = static_cast<int>(tile / t.tiles_x);
     (channels.fragments ? im.kernels.raster_tile_counting : im.kernels.raster_tile)(
@@ -394,6 +394,7 @@ Status Rasterizer::render(const Scene& scene, const Camera& camera, int width, i
   for (const TileScratch& s : im.tile_scratch) {
     stats.tile_pieces += s.pieces;
     stats.tile_pieces_hidden += s.pieces_hidden;
+    stats.tiles_nearest_first += s.tiles_nearest_first;
   }
   return {};
 }

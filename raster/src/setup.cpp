@@ -100,6 +100,7 @@ class ChunkBuilder {
         attributes_(frame.attributes),
         setups_(chunk.setups.data()),
         order_keys_(chunk.order_keys.data()),
+        bin_area_(chunk.bin_area.data()),
         setup_capacity_(chunk.setups.size()),
         pairs_(chunk.scratch_pairs.data()),
         pair_capacity_(chunk.scratch_pairs.size()) {}
@@ -293,16 +294,23 @@ class ChunkBuilder {
     const std::uint32_t id = static_cast<std::uint32_t>(local);
     if (tx0 == tx1 && ty0 == ty1) {  // most pieces lie in one tile
       reserve_pairs(1);
-      pairs_[pair_count_++] = (static_cast<std::uint32_t>(ty0 * tiles_x_ + tx0) << 16) | id;
+      const int tile = ty0 * tiles_x_ + tx0;
+      pairs_[pair_count_++] = (static_cast<std::uint32_t>(tile) << 16) | id;
+      bin_area_[tile] +=
+          static_cast<std::uint32_t>((t.max_x - t.min_x + 1) * (t.max_y - t.min_y + 1));
     } else {
       reserve_pairs(static_cast<std::size_t>(tx1 - tx0 + 1) *
                     static_cast<std::size_t>(ty1 - ty0 + 1));
       std::uint32_t* out = pairs_ + pair_count_;
       const bool test_tiles = (tx1 - tx0) > 1 && (ty1 - ty0) > 1;
+      // The overdraw estimate only needs a rough share: the box's area, at most one tile's.
+      const std::uint32_t tile_share = static_cast<std::uint32_t>(std::min<std::int64_t>(
+          std::int64_t{t.max_x - t.min_x + 1} * (t.max_y - t.min_y + 1), kTileSize * kTileSize));
       for (int ty = ty0; ty <= ty1; ++ty) {
         for (int tx = tx0; tx <= tx1; ++tx) {
           if (test_tiles && !overlaps_tile(t, tx * kTileSize, ty * kTileSize)) continue;
           *out++ = (static_cast<std::uint32_t>(ty * tiles_x_ + tx) << 16) | id;
+          bin_area_[ty * tiles_x_ + tx] += tile_share;
         }
       }
       const std::size_t binned = static_cast<std::size_t>(out - (pairs_ + pair_count_));
@@ -414,6 +422,7 @@ class ChunkBuilder {
   // The chunk's setups: [0, setup_count_) written, setup_capacity_ = setups.size().
   TriangleSetup* setups_;
   std::uint16_t* order_keys_;  // sized like setups
+  std::uint32_t* bin_area_;    // per tile, cleared before the chunk is set up
   std::size_t setup_capacity_;
   std::size_t setup_count_ = 0;
   // The chunk's scratch pairs: [0, pair_count_) written, pair_capacity_ = scratch_pairs.size().
@@ -427,6 +436,8 @@ class ChunkBuilder {
 
 void setup_and_bin_chunk(const SetupFrame& frame, std::size_t first, std::size_t count,
                          Chunk& chunk) {
+  const std::size_t tiles = static_cast<std::size_t>(frame.tiles_x) * frame.tiles_y;
+  chunk.bin_area.assign(tiles, 0);
   chunk.attributes.clear();  // setups and scratch_pairs keep their size: see ChunkBuilder
 
   const std::vector<InstanceRange>& instances = *frame.instances;
@@ -449,9 +460,22 @@ void setup_and_bin_chunk(const SetupFrame& frame, std::size_t first, std::size_t
   const std::uint32_t* pairs = chunk.scratch_pairs.data();
 
   // Counting sort of (tile, local) pairs by tile; stable, so each bin keeps submission order.
-  const std::size_t tiles = static_cast<std::size_t>(frame.tiles_x) * frame.tiles_y;
   chunk.bin_start.assign(tiles + 1, 0);
   for (std::size_t p = 0; p < pair_count; ++p) ++chunk.bin_start[(pairs[p] >> 16) + 1];
+  // The box of the tiles holding pieces, from the counts (cheaper than tracking it per piece).
+  chunk.tile_x0 = frame.tiles_x;
+  chunk.tile_x1 = -1;
+  chunk.tile_y0 = frame.tiles_y;
+  chunk.tile_y1 = -1;
+  for (int ty = 0; ty < frame.tiles_y; ++ty) {
+    for (int tx = 0; tx < frame.tiles_x; ++tx) {
+      if (chunk.bin_start[static_cast<std::size_t>(ty) * frame.tiles_x + tx + 1] == 0) continue;
+      chunk.tile_x0 = std::min(chunk.tile_x0, tx);
+      chunk.tile_x1 = std::max(chunk.tile_x1, tx);
+      chunk.tile_y0 = std::min(chunk.tile_y0, ty);
+      chunk.tile_y1 = std::max(chunk.tile_y1, ty);
+    }
+  }
   for (std::size_t t = 0; t < tiles; ++t) chunk.bin_start[t + 1] += chunk.bin_start[t];
   chunk.bin_items.resize(pair_count);
   std::vector<std::uint32_t>& cursor = chunk.scratch_cursor;

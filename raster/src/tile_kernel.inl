@@ -802,43 +802,78 @@ inline OutputPrefetch output_prefetch(const RasterTargets& targets, const Resolv
 }
 
 inline constexpr std::size_t kPrefetchAhead = 4;  // pieces; 2.3% off the tile stage
-inline constexpr int kOutputLinesPerPiece = 4;    // see OutputPrefetch; 2 and 8 no better
+// Nearest first, the setups are fetched in no address order, so further ahead.
+inline constexpr std::size_t kSortedPrefetchAhead = 16;
+inline constexpr int kOutputLinesPerPiece = 4;  // see OutputPrefetch; 2 and 8 no better
 
-// The tile's pieces from every chunk's bin, into scratch.order sorted nearest first by their
-// order keys (nearest_first_key, carried in the bin items), ties in submission order: a stable
-// two-pass radix sort on the 16-bit key. Each entry is key << 48 | chunk << 16 | local.
-// Returns how many. Visibility does not depend on the order (the strict `>` keeps the largest
-// 1/w), except which of two pieces wins an exact tie, and the order is a function of the
-// tile's pieces alone, so it is the same for any thread count.
-inline std::size_t order_tile_pieces(const std::vector<Chunk>& chunks, int tile,
-                                     TileScratch& scratch) {
-  std::size_t count = 0;
-  for (const Chunk& chunk : chunks) count += chunk.bin_start[tile + 1] - chunk.bin_start[tile];
-  if (count == 0) return 0;
+// Drawing nearest first pays where pieces overlap: up to this summed box area (pixels, the
+// boxes clipped to the tile) a tile keeps submission order, walking its bins directly without
+// gathering or sorting them. Twice the tile: sponza at 1080p (about 7 samples per pixel) sorts
+// 481 of its 510 tiles; builtin:city:408 seen from above (3.6% of pairs hidden even when
+// sorted) sorts 64 and keeps 99.6% of what sorting every tile hid.
+inline constexpr std::uint64_t kNearestFirstArea = 2 * kTileSize * kTileSize;
+// ... and tiles of tiny pieces keep it too (mean box area under this, pixels): hiding one saves
+// little, while sorting costs the same per piece and fetches the setups out of address order.
+inline constexpr std::uint64_t kNearestFirstMeanArea = 16;
+
+// How many pieces tile `tile` holds over all chunks, and their summed box area.
+struct TileLoad {
+  std::size_t pieces = 0;
+  std::uint64_t area = 0;
+};
+inline TileLoad tile_load(const std::vector<Chunk>& chunks, int tx, int ty, int tile) {
+  TileLoad load;
+  for (const Chunk& chunk : chunks) {
+    // A chunk's triangles are neighbours in submission order, mostly near each other on screen:
+    // its tile box skips it without touching its per-tile arrays (scattered over 2 KB each).
+    if (tx < chunk.tile_x0 || tx > chunk.tile_x1 || ty < chunk.tile_y0 || ty > chunk.tile_y1) {
+      continue;
+    }
+    load.pieces += chunk.bin_start[tile + 1] - chunk.bin_start[tile];
+    load.area += chunk.bin_area[tile];
+  }
+  return load;
+}
+
+// The tile's `count` pieces from every chunk's bin into scratch.order, each as key << 48 |
+// chunk << 16 | local, in submission order or, with `nearest_first`, sorted by their order keys
+// (nearest_first_key, carried in the bin items) with ties in submission order: a stable
+// two-pass radix sort on the 16-bit key. Visibility does not depend on the order (the strict
+// `>` keeps the largest 1/w), except which of two pieces wins an exact tie, and the order is a
+// function of the tile's pieces alone, so it is the same for any thread count.
+inline void order_tile_pieces(const std::vector<Chunk>& chunks, int tx, int ty, int tile,
+                              std::size_t count, bool nearest_first, TileScratch& scratch) {
   scratch.order.resize(count);
-  scratch.order_swap.resize(count);
   std::uint64_t* in = scratch.order.data();
-  std::uint32_t low[257] = {}, high[257] = {};
+  std::uint32_t low[257], high[257];
+  if (nearest_first) {
+    for (int d = 0; d < 257; ++d) low[d] = high[d] = 0;
+  }
   std::size_t n = 0;
   for (std::size_t c = 0; c < chunks.size(); ++c) {
     const Chunk& chunk = chunks[c];
+    if (tx < chunk.tile_x0 || tx > chunk.tile_x1 || ty < chunk.tile_y0 || ty > chunk.tile_y1) {
+      continue;
+    }
     const std::uint32_t end = chunk.bin_start[tile + 1];
     for (std::uint32_t k = chunk.bin_start[tile]; k < end; ++k) {
       const std::uint32_t item = chunk.bin_items[k];  // key << 16 | local
-      ++low[((item >> 16) & 0xFF) + 1];
-      ++high[(item >> 24) + 1];
+      if (nearest_first) {
+        ++low[((item >> 16) & 0xFF) + 1];
+        ++high[(item >> 24) + 1];
+      }
       in[n++] = (std::uint64_t{item >> 16} << 48) | (std::uint64_t{c} << 16) | (item & 0xFFFF);
     }
   }
-  if (count < 2) return count;
+  if (!nearest_first) return;
   for (int d = 0; d < 256; ++d) {
     low[d + 1] += low[d];
     high[d + 1] += high[d];
   }
+  scratch.order_swap.resize(count);
   std::uint64_t* out = scratch.order_swap.data();
   for (std::size_t i = 0; i < count; ++i) out[low[(in[i] >> 48) & 0xFF]++] = in[i];
   for (std::size_t i = 0; i < count; ++i) in[high[out[i] >> 56]++] = out[i];
-  return count;
 }
 
 inline const TriangleSetup& piece_setup(const std::vector<Chunk>& chunks, std::uint64_t entry) {
@@ -854,7 +889,8 @@ inline void raster_tile(const std::vector<Chunk>& chunks, int tx, int ty, Raster
                         const ResolveOutputs& out) {
   const int tile = ty * targets.tiles_x + tx;
   const int tile_x0 = tx * kTileSize, tile_y0 = ty * kTileSize;
-  const std::size_t count = order_tile_pieces(chunks, tile, scratch);
+  const TileLoad work = tile_load(chunks, tx, ty, tile);
+  const std::size_t count = work.pieces;
   targets.tile_written[tile] = count != 0 ? 1 : 0;
   if (count == 0) {  // empty tiles cost nothing but writing their background
     resolve_tile(nullptr, targets, attributes, tx, ty, out);
@@ -892,28 +928,33 @@ inline void raster_tile(const std::vector<Chunk>& chunks, int tx, int ty, Raster
   TileHiZ hiz;
   hiz_clear(hiz, tile_x0, tile_y0, clear_depth);
   scratch.pieces += count;
+  OutputPrefetch prefetch_out = output_prefetch(targets, out, tx, ty);
+  const bool nearest_first =
+      count >= 2 && work.area > kNearestFirstArea && work.area >= kNearestFirstMeanArea * count;
+  scratch.tiles_nearest_first += nearest_first ? 1 : 0;
+  order_tile_pieces(chunks, tx, ty, tile, count, nearest_first, scratch);
   const std::uint64_t* order = scratch.order.data();
   const std::uint64_t tile_blocks = image_blocks(tile_x0, tile_y0, targets.width, targets.height);
-  OutputPrefetch prefetch_out = output_prefetch(targets, out, tx, ty);
+  // Setups are scattered over their chunks (96 bytes each, 25 MB on sponza), and the first load
+  // of one was the kernel's hottest instruction: fetch a few pieces ahead, further in nearest-
+  // first order, which visits them in no address order.
+  const std::size_t ahead = nearest_first ? kSortedPrefetchAhead : kPrefetchAhead;
   for (std::size_t k = 0; k < count; ++k) {
     prefetch_out.step(kOutputLinesPerPiece);
     // Nearest first: once the whole tile lies in front of piece k's bound, every later piece is
     // hidden too (their bounds are no larger). Tried at k = 8, 16, 32, ... and every 64th.
     if constexpr (!kCountFragments) {
-      if (k >= 8 && ((k & (k - 1)) == 0 || (k & 63) == 0) &&
+      if (nearest_first && k >= 8 && ((k & (k - 1)) == 0 || (k & 63) == 0) &&
           hiz_covers(hiz, view, tile_blocks,
                      key_bound(static_cast<std::uint16_t>(order[k] >> 48)))) {
         scratch.pieces_hidden += count - k;
         break;
       }
     }
-    // Setups are scattered over their chunks (96 bytes each, 25 MB on sponza), and the first
-    // load of one was the kernel's hottest instruction: fetch a few pieces ahead.
-    if (k + kPrefetchAhead < count) {
-      const auto* ahead =
-          reinterpret_cast<const char*>(&piece_setup(chunks, order[k + kPrefetchAhead]));
-      __builtin_prefetch(ahead);
-      __builtin_prefetch(ahead + 64);
+    if (k + ahead < count) {
+      const auto* next = reinterpret_cast<const char*>(&piece_setup(chunks, order[k + ahead]));
+      __builtin_prefetch(next);
+      __builtin_prefetch(next + 64);
     }
     const TriangleSetup& t = piece_setup(chunks, order[k]);
     const std::uint32_t id = piece_id(chunks, order[k]);

@@ -33,6 +33,7 @@ struct RasterStats {
   std::uint64_t triangles_culled = 0;      // back-facing or outside the view
   std::uint64_t tile_pieces = 0;           // (piece, tile) pairs binned
   std::uint64_t tile_pieces_hidden = 0;    // of those, skipped whole by the hierarchical Z
+  std::uint64_t tiles_nearest_first = 0;   // tiles whose pieces overlapped enough to be sorted
   double transform_ms = 0.0;
   double bin_ms = 0.0;      // setup + clipping + binning
   double raster_ms = 0.0;   // tile rasterization, each tile's resolve included
