@@ -856,6 +856,49 @@ TEST_CASE("NaN and Inf vertices through the library API are dropped, never drawn
   }
 }
 
+TEST_CASE("hand-built scenes with broken references get an error naming the culprit, not a crash",
+          "[hostile]") {
+  // The loaders validate what they build; an embedder's scene reaches the rasterizer as it is.
+  // Under ASan an out-of-bounds read here would fail the test.
+  const std::vector<glm::vec3> p = {{-1, -1, -3}, {1, -1, -3}, {0, 1, -3}};
+  softao::FrameSettings settings;
+  settings.width = 64;
+  settings.height = 48;
+  settings.camera.eye = {0, 0, 0};
+  settings.camera.target = {0, 0, -1};
+  settings.ao.radius = 0.5f;
+  settings.outputs = {true, true, true};
+  auto context = softao::test::make_context(2);
+  softao::Renderer renderer(*context);
+  const auto fails_with = [&](const Scene& scene, const std::string& needle) {
+    softao::FrameResult result;
+    softao::FrameTimings timings;
+    const Status status = renderer.render(scene, settings, result, timings);
+    INFO(status.message());
+    REQUIRE_FALSE(status.ok());
+    REQUIRE(status.message().find(needle) != std::string::npos);
+    REQUIRE(status.message().find('\n') == std::string::npos);
+  };
+  Scene bad_index = triangles_scene(p);
+  bad_index.meshes[0].name = "wall";
+  bad_index.meshes[0].indices[1] = 7;  // 3 vertices
+  fails_with(bad_index, "mesh 'wall': vertex index 7 >= vertex count 3");
+  Scene far_index = triangles_scene(p);
+  far_index.meshes[0].indices[2] = 0xFFFFFFFFu;
+  fails_with(far_index, "vertex index 4294967295 >= vertex count 3");
+  Scene bad_mesh = triangles_scene(p);
+  bad_mesh.instances.push_back({5, glm::dmat4(1.0)});
+  fails_with(bad_mesh, "instance 1: mesh 5 out of range");
+  Scene bad_material = triangles_scene(p);
+  bad_material.meshes[0].material = 2;
+  fails_with(bad_material, "material 2 out of range");
+  // The same renderer still draws a good scene afterwards.
+  softao::FrameResult result;
+  softao::FrameTimings timings;
+  REQUIRE(renderer.render(triangles_scene(p), settings, result, timings).ok());
+  REQUIRE(timings.raster.triangles_rasterized == 1);
+}
+
 TEST_CASE("image sides of 1 and 16384 render, 16385 is refused", "[hostile][numerics]") {
   const Scene scene = builtin("default");
   for (const auto& [w, h] : {std::pair{1, 1}, {16384, 1}, {1, 16384}, {3, 16384}}) {

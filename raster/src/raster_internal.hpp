@@ -5,6 +5,10 @@
 #include <cstdint>
 #include <vector>
 
+namespace softao {
+struct Mesh;
+}
+
 namespace softao::raster {
 
 // Fixed point: 8 sub-pixel bits. Pixel (x, y) samples at ((x << 8) + 128, (y << 8) + 128).
@@ -110,6 +114,10 @@ struct alignas(64) Chunk {
   int tile_x0 = 0, tile_x1 = -1, tile_y0 = 0, tile_y1 = -1;
   std::uint64_t rasterized = 0, dropped = 0, culled = 0;
   std::uint32_t first_id = 0;  // global id of setups[0]: ids are dense over the frame
+  // The first mesh whose triangles in this chunk name a vertex it does not have, and the largest
+  // such index (Rasterizer::render then fails, naming it); null when none.
+  const Mesh* bad_mesh = nullptr;
+  std::uint32_t bad_index = 0;
 };
 
 // Every binned piece's attributes as 4-float records indexed by global id: normal x, y, z and

@@ -84,8 +84,10 @@ struct Rasterizer::Impl {
   std::vector<TileScratch> tile_scratch;  // one per worker
   std::vector<int> reduced_columns;       // block table of the frame's reduced G-buffer
   bool visibility_kept = false;           // targets.inv_w / ids hold the last frame
+  std::size_t triangle_total = 0;         // the scene's triangles over all instances
   FlatAttributes attributes;
 
+  // Fills instances, matrices, transform_tasks and triangle_total; sizes vertices.
   void prepare_instances(const Scene& scene, const Camera& camera);
   void transform(const ScreenMapping& mapping);
   ResolveOutputs prepare_outputs(const GBufferChannels& channels, GBuffer& out);
@@ -146,6 +148,7 @@ void Rasterizer::Impl::prepare_instances(const Scene& scene, const Camera& camer
     first_triangle += mesh.triangle_count();
   }
   vertices.resize(first_vertex);
+  triangle_total = first_triangle;
 }
 
 void Rasterizer::Impl::transform(const ScreenMapping& mapping) {
@@ -271,9 +274,9 @@ Status Rasterizer::render(const Scene& scene, const Camera& camera, int width, i
   if (scene.materials.size() > kNoMaterial) {
     return Status::error("scene: more than 65535 materials");
   }
+  if (Status s = scene.validate_references(); !s) return Status::error("scene: " + s.message());
   Impl& im = *impl_;
   stats = RasterStats{};
-  stats.triangles_in = scene.triangle_count();
 
   auto start = std::chrono::steady_clock::now();
   const Projection projection = make_projection(camera, width, height);
@@ -289,11 +292,15 @@ Status Rasterizer::render(const Scene& scene, const Camera& camera, int width, i
   mapping.guard_min_y = -kGuardBandPixels;
   mapping.guard_max_y = static_cast<float>(height) + kGuardBandPixels;
   im.prepare_instances(scene, camera);
+  // Counted there: a second pass over 1e5 instances (Scene::triangle_count) cost 3% of a city
+  // frame.
+  stats.triangles_in = im.triangle_total;
   im.transform(mapping);
   stats.transform_ms = elapsed_ms(start);
 
   start = std::chrono::steady_clock::now();
   RasterTargets& t = im.targets;
+  im.visibility_kept = false;  // until this frame's tiles are drawn
   t.width = width;
   t.height = height;
   t.tiles_x = (width + kTileSize - 1) / kTileSize;
@@ -329,6 +336,14 @@ Status Rasterizer::render(const Scene& scene, const Camera& camera, int width, i
     const std::size_t first = c * kChunkTriangles;
     setup_and_bin_chunk(frame, first, std::min(kChunkTriangles, triangles - first), im.chunks[c]);
   });
+  for (const Chunk& c : im.chunks) {
+    if (c.bad_mesh == nullptr) continue;
+    const Mesh& mesh = *c.bad_mesh;
+    return Status::error("scene: mesh" +
+                         (mesh.name.empty() ? std::string() : " '" + mesh.name + "'") +
+                         ": vertex index " + std::to_string(c.bad_index) + " >= vertex count " +
+                         std::to_string(mesh.positions.size()));
+  }
   std::uint64_t ids = 0;
   for (Chunk& c : im.chunks) {
     c.first_id = static_cast<std::uint32_t>(ids);

@@ -87,15 +87,12 @@ Bounds Scene::world_bounds() const {
 }
 
 Status Scene::validate() const {
+  if (Status s = validate_references(); !s) return s;
   for (std::size_t m = 0; m < meshes.size(); ++m) {
     const Mesh& mesh = meshes[m];
     if (mesh.indices.size() % 3 != 0) {
       return Status::error(mesh_label(*this, m) + ": index count " +
                            std::to_string(mesh.indices.size()) + " is not a multiple of 3");
-    }
-    if (mesh.material >= materials.size()) {
-      return Status::error(mesh_label(*this, m) + ": material " + std::to_string(mesh.material) +
-                           " out of range (" + std::to_string(materials.size()) + " materials)");
     }
     if (!mesh.vertex_ao.empty() && mesh.vertex_ao.size() != mesh.positions.size()) {
       return Status::error(mesh_label(*this, m) + ": " + std::to_string(mesh.vertex_ao.size()) +
@@ -111,11 +108,6 @@ Status Scene::validate() const {
     }
   }
   for (std::size_t i = 0; i < instances.size(); ++i) {
-    if (instances[i].mesh >= meshes.size()) {
-      return Status::error("instance " + std::to_string(i) + ": mesh " +
-                           std::to_string(instances[i].mesh) + " out of range (" +
-                           std::to_string(meshes.size()) + " meshes)");
-    }
     if (!is_finite(instances[i].world)) {
       return Status::error("instance " + std::to_string(i) + " (" +
                            mesh_label(*this, instances[i].mesh) + "): non-finite world matrix");
@@ -125,6 +117,24 @@ Status Scene::validate() const {
     if (!is_finite(cameras[c].world)) {
       return Status::error("camera " + std::to_string(c) + " '" + cameras[c].name +
                            "': non-finite world matrix");
+    }
+  }
+  return Status();
+}
+
+Status Scene::validate_references() const {
+  for (std::size_t m = 0; m < meshes.size(); ++m) {
+    if (meshes[m].material >= materials.size()) {
+      return Status::error(mesh_label(*this, m) + ": material " +
+                           std::to_string(meshes[m].material) + " out of range (" +
+                           std::to_string(materials.size()) + " materials)");
+    }
+  }
+  for (std::size_t i = 0; i < instances.size(); ++i) {
+    if (instances[i].mesh >= meshes.size()) {
+      return Status::error("instance " + std::to_string(i) + ": mesh " +
+                           std::to_string(instances[i].mesh) + " out of range (" +
+                           std::to_string(meshes.size()) + " meshes)");
     }
   }
   return Status();

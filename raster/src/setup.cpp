@@ -111,6 +111,17 @@ class ChunkBuilder {
                               instance.mirrored};
     const std::uint32_t* index =
         instance.mesh->indices.data() + 3 * (begin - instance.first_triangle);
+    // Vertex indices are checked as they are read (a max over the range, while it is in cache):
+    // a hand-built scene with a bad one gets an error from render, not an out-of-bounds read.
+    std::uint32_t largest = 0;
+    for (std::size_t k = 0; k < 3 * (end - begin); ++k) largest = std::max(largest, index[k]);
+    if (largest >= instance.mesh->positions.size()) {
+      if (chunk_.bad_mesh == nullptr) {
+        chunk_.bad_mesh = instance.mesh;
+        chunk_.bad_index = largest;
+      }
+      return;
+    }
     for (std::size_t g = begin; g < end; ++g, index += 3) triangle(state, index);
   }
 
@@ -436,6 +447,7 @@ class ChunkBuilder {
 
 void setup_and_bin_chunk(const SetupFrame& frame, std::size_t first, std::size_t count,
                          Chunk& chunk) {
+  chunk.bad_mesh = nullptr;
   const std::size_t tiles = static_cast<std::size_t>(frame.tiles_x) * frame.tiles_y;
   chunk.bin_area.assign(tiles, 0);
   chunk.attributes.clear();  // setups and scratch_pairs keep their size: see ChunkBuilder
