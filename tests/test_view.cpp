@@ -431,7 +431,8 @@ bool is_one_error_line(const std::string& err) {
   return err.rfind("softao: ", 0) == 0 && err.find('\n') == err.size() - 1;
 }
 
-std::string fresh(const std::string& name) {
+// Only the SDL2 cases use it; builds without SDL2 (the sanitizer ones) compile it unused.
+[[maybe_unused]] std::string fresh(const std::string& name) {
   const std::string path = temp_path(name);
   std::filesystem::remove(path);
   return path;

@@ -38,7 +38,8 @@ blur_detail::KernelParams make_params(const GBuffer& gbuffer, const BlurSettings
   p.radius = s.radius;
   p.sharpness = s.mode == BlurMode::kBilateral ? s.sharpness : 0.0f;
   // exp(-S d^2) = 2^-(d sqrt(S log2 e))^2: the kernel squares one scaled difference per tap.
-  p.depth_scale = static_cast<float>(std::sqrt(double{p.sharpness} * 1.4426950408889634));
+  p.depth_scale =
+      static_cast<float>(std::sqrt(static_cast<double>(p.sharpness) * 1.4426950408889634));
   // sigma = radius / 2: the outermost taps still weigh exp(-2) ~ 0.14.
   const double sigma = 0.5 * s.radius;
   for (int i = 0; i <= s.radius; ++i) {

@@ -68,9 +68,10 @@ Status downsample_gbuffer(Context& context, const GBuffer& full, int factor, boo
 
 float upsample_depth_tolerance(const Projection& full, int factor) {
   // Relative depth change per full-resolution pixel on a surface at 45 degrees to the eye ray.
-  const double pixel = 2.0 * double{full.tan_half_fov_y} / std::max(full.height, 1);
+  const double pixel = 2.0 * static_cast<double>(full.tan_half_fov_y) / std::max(full.height, 1);
   const double tolerance = kUpsampleFootprints * factor * pixel;
-  return static_cast<float>(std::clamp(tolerance, 1e-6, double{kUpsampleMaxTolerance}));
+  return static_cast<float>(
+      std::clamp(tolerance, 1e-6, static_cast<double>(kUpsampleMaxTolerance)));
 }
 
 }  // namespace softao

@@ -50,7 +50,8 @@ Status validate(const FrameSettings& s) {
   if (Status c = s.camera.validate(); !c) return c;
   const AoSettings& ao = s.ao;
   if (!(ao.radius > 0.0f) || !std::isfinite(ao.radius)) {
-    return Status::error("--radius: " + number(ao.radius) + " must be a positive finite distance");
+    return Status::error("--radius: " + number(static_cast<double>(ao.radius)) +
+                         " must be a positive finite distance");
   }
   if (ao.mode == AoMode::kHbao) {
     if (ao.hbao.directions < 1 || ao.hbao.directions > 64) {
@@ -61,14 +62,16 @@ Status validate(const FrameSettings& s) {
       return Status::error("--steps: " + std::to_string(ao.hbao.steps) + " is not in [1, 64]");
     }
     if (!(ao.hbao.angle_bias >= 0.0f && ao.hbao.angle_bias < 1.5707963f)) {
-      return Status::error("--angle-bias: " + number(ao.hbao.angle_bias) + " is not in [0, pi/2)");
+      return Status::error("--angle-bias: " + number(static_cast<double>(ao.hbao.angle_bias)) +
+                           " is not in [0, pi/2)");
     }
     if (!(ao.hbao.attenuation >= 0.0f) || !std::isfinite(ao.hbao.attenuation)) {
-      return Status::error("--attenuation: " + number(ao.hbao.attenuation) +
+      return Status::error("--attenuation: " + number(static_cast<double>(ao.hbao.attenuation)) +
                            " must be finite and >= 0");
     }
     if (!(ao.hbao.contrast >= 0.0f) || !std::isfinite(ao.hbao.contrast)) {
-      return Status::error("--contrast: " + number(ao.hbao.contrast) + " must be finite and >= 0");
+      return Status::error("--contrast: " + number(static_cast<double>(ao.hbao.contrast)) +
+                           " must be finite and >= 0");
     }
   }
   if (ao.mode == AoMode::kSsao && (ao.ssao.samples < 1 || ao.ssao.samples > 256)) {

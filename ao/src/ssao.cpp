@@ -32,8 +32,10 @@ Status check_settings(const SsaoSettings& s) {
 void fill_kernel(ssao_detail::KernelParams& p) {
   const int n = p.samples;
   for (int i = 0; i < n; ++i) {
-    const double u1 = noise::radical_inverse(static_cast<std::uint32_t>(i + 1), 2);
-    const double u2 = noise::radical_inverse(static_cast<std::uint32_t>(i + 1), 3);
+    const double u1 =
+        static_cast<double>(noise::radical_inverse(static_cast<std::uint32_t>(i + 1), 2));
+    const double u2 =
+        static_cast<double>(noise::radical_inverse(static_cast<std::uint32_t>(i + 1), 3));
     const double sin_polar = std::sqrt(u1);
     const double azimuth = 2.0 * std::numbers::pi * u2;
     const double t = static_cast<double>(i) / n;

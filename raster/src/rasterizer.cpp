@@ -87,8 +87,10 @@ struct Rasterizer::Impl {
   std::size_t triangle_total = 0;         // the scene's triangles over all instances
   FlatAttributes attributes;
 
-  // Fills instances, matrices, transform_tasks and triangle_total; sizes vertices.
-  void prepare_instances(const Scene& scene, const Camera& camera);
+  // Fills instances, matrices, transform_tasks and triangle_total; sizes vertices. Fails, naming
+  // it, for an instance whose mesh index is out of range.
+  Status prepare_instances(const Scene& scene, const Camera& camera);
+  void compose_instance(std::size_t i, const glm::dmat4& view, const Instance& inst);
   void transform(const ScreenMapping& mapping);
   ResolveOutputs prepare_outputs(const GBufferChannels& channels, GBuffer& out);
   ReducedOutputs prepare_reduced(int factor, bool with_normals, GBuffer& reduced,
@@ -97,7 +99,22 @@ struct Rasterizer::Impl {
   void resolve_fragments(int tx, int ty, std::uint16_t* fragments) const;
 };
 
-void Rasterizer::Impl::prepare_instances(const Scene& scene, const Camera& camera) {
+// Camera-relative: view × world composed in double, so far-away placements keep precision. Only
+// the three rows the transform uses, each element summed in glm's order for mat4 * mat4.
+void Rasterizer::Impl::compose_instance(std::size_t i, const glm::dmat4& view,
+                                        const Instance& inst) {
+  const glm::dmat4& w = inst.world;
+  for (int row = 0; row < 3; ++row) {
+    for (int col = 0; col < 4; ++col) {
+      const double m = view[0][row] * w[col][0] + view[1][row] * w[col][1] +
+                       view[2][row] * w[col][2] + view[3][row] * w[col][3];
+      matrices[12 * i + 4 * row + col] = static_cast<float>(m);
+    }
+  }
+  instances[i].mirrored = glm::determinant(glm::dmat3(w)) < 0.0;
+}
+
+Status Rasterizer::Impl::prepare_instances(const Scene& scene, const Camera& camera) {
   const std::size_t n = scene.instances.size();
   instances.resize(n);
   matrices.resize(12 * n);
@@ -107,6 +124,11 @@ void Rasterizer::Impl::prepare_instances(const Scene& scene, const Camera& camer
   std::size_t first_vertex = 0, first_triangle = 0;
   for (std::size_t i = 0; i < n; ++i) {
     const Instance& inst = scene.instances[i];
+    if (inst.mesh >= scene.meshes.size()) {
+      return Status::error("scene: instance " + std::to_string(i) + ": mesh " +
+                           std::to_string(inst.mesh) + " out of range (" +
+                           std::to_string(scene.meshes.size()) + " meshes)");
+    }
     const Mesh& mesh = scene.meshes[inst.mesh];
     InstanceRange& r = instances[i];
     r.mesh = &mesh;
@@ -114,14 +136,7 @@ void Rasterizer::Impl::prepare_instances(const Scene& scene, const Camera& camer
     r.first_triangle = first_triangle;
     r.material = mesh.material;
     r.cull_back = !scene.materials[mesh.material].double_sided;
-    r.mirrored = glm::determinant(glm::dmat3(inst.world)) < 0.0;
-    // Camera-relative: view × world composed in double, so far-away placements keep precision.
-    const glm::dmat4 m = view * inst.world;
-    for (int row = 0; row < 3; ++row) {
-      for (int col = 0; col < 4; ++col) {
-        matrices[12 * i + 4 * row + col] = static_cast<float>(m[col][row]);
-      }
-    }
+    compose_instance(i, view, inst);
     const std::size_t count = mesh.positions.size();
     if (count >= kTransformBatch) {
       for (std::size_t b = 0; b < count; b += kTransformBatch) {
@@ -149,6 +164,7 @@ void Rasterizer::Impl::prepare_instances(const Scene& scene, const Camera& camer
   }
   vertices.resize(first_vertex);
   triangle_total = first_triangle;
+  return {};
 }
 
 void Rasterizer::Impl::transform(const ScreenMapping& mapping) {
@@ -274,7 +290,17 @@ Status Rasterizer::render(const Scene& scene, const Camera& camera, int width, i
   if (scene.materials.size() > kNoMaterial) {
     return Status::error("scene: more than 65535 materials");
   }
-  if (Status s = scene.validate_references(); !s) return Status::error("scene: " + s.message());
+  // A hand-built scene reaches here as it is: its references are checked as they are read (the
+  // meshes' materials here, the instances' meshes in prepare_instances, vertex indices in setup),
+  // so a bad one is an error rather than an out-of-bounds read, and no pass over 1e5 instances
+  // is added for it.
+  for (std::size_t m = 0; m < scene.meshes.size(); ++m) {
+    if (scene.meshes[m].material >= scene.materials.size()) {
+      return Status::error("scene: mesh " + std::to_string(m) + ": material " +
+                           std::to_string(scene.meshes[m].material) + " out of range (" +
+                           std::to_string(scene.materials.size()) + " materials)");
+    }
+  }
   Impl& im = *impl_;
   stats = RasterStats{};
 
@@ -291,7 +317,7 @@ Status Rasterizer::render(const Scene& scene, const Camera& camera, int width, i
   mapping.guard_max_x = static_cast<float>(width) + kGuardBandPixels;
   mapping.guard_min_y = -kGuardBandPixels;
   mapping.guard_max_y = static_cast<float>(height) + kGuardBandPixels;
-  im.prepare_instances(scene, camera);
+  if (Status s = im.prepare_instances(scene, camera); !s) return s;
   // Counted there: a second pass over 1e5 instances (Scene::triangle_count) cost 3% of a city
   // frame.
   stats.triangles_in = im.triangle_total;

@@ -68,8 +68,8 @@ struct Scene {
   // Checks every index and material reference; names the first culprit.
   Status validate() const;
   // The part of validate() that costs one comparison per mesh and instance: their material and
-  // mesh references. Rasterizer::render runs it every frame and checks vertex indices as it reads
-  // them, so a hand-built scene that breaks them gets an error, not an out-of-bounds read.
+  // mesh references. (Rasterizer::render makes the same checks, and checks vertex indices, as it
+  // reads them, so a hand-built scene that breaks them gets an error, not an out-of-bounds read.)
   Status validate_references() const;
 };
 
