@@ -43,7 +43,8 @@ Projection make_projection(int width, int height, double fov_y_degrees = 60.0) {
 glm::dvec3 pixel_ray(const Projection& p, int x, int y) {
   const double ndc_x = (x + 0.5) * 2.0 / p.width - 1.0;
   const double ndc_y = 1.0 - (y + 0.5) * 2.0 / p.height;
-  return {ndc_x * double{p.tan_half_fov_x}, ndc_y * double{p.tan_half_fov_y}, -1.0};
+  return {ndc_x * static_cast<double>(p.tan_half_fov_x),
+          ndc_y * static_cast<double>(p.tan_half_fov_y), -1.0};
 }
 
 // Plane n.x = n.point, kept where `keep(hit point)` holds.
@@ -199,7 +200,7 @@ RowProfile row_profile(const Scene& scene, const std::vector<float>& ao, int wid
     for (int x = width / 4; x < 3 * width / 4; ++x) {
       const std::size_t i = static_cast<std::size_t>(y) * width + x;
       if (scene.gbuffer.depth[i] <= 0.0f) continue;
-      sum += double{ao[i]};
+      sum += static_cast<double>(ao[i]);
       dist += scene.feature_distance[i];
       ++count;
     }
@@ -248,7 +249,7 @@ TEST_CASE("HBAO leaves tilted planes open up to 80 degrees from the eye ray", "[
           if (scene.gbuffer.depth[i] <= 0.0f) continue;
           if (incidence_degrees(p, scene.gbuffer, x, y) > 80.0) continue;
           lowest = std::min(lowest, ao[i]);
-          sum += double{ao[i]};
+          sum += static_cast<double>(ao[i]);
           ++checked;
         }
       }
@@ -284,7 +285,7 @@ TEST_CASE("HBAO darkens a concave crease and recovers beyond R", "[ao][hbao]") {
   }
   // Beyond R from the crease no sample within R lies on the other face: exactly open.
   for (std::size_t i = 0; i < ao.size(); ++i) {
-    if (scene.feature_distance[i] > 1.02 * double{s.radius}) {
+    if (scene.feature_distance[i] > 1.02 * static_cast<double>(s.radius)) {
       INFO("pixel " << i << " distance " << scene.feature_distance[i]);
       REQUIRE(ao[i] >= 0.999f);
     }
@@ -330,7 +331,7 @@ TEST_CASE("SSAO leaves a facing plane and a tilted plane open", "[ao][ssao]") {
           const std::size_t i = static_cast<std::size_t>(y) * p.width + x;
           if (scene.gbuffer.depth[i] <= 0.0f) continue;
           if (incidence_degrees(p, scene.gbuffer, x, y) > 80.0) continue;
-          sum += double{ao[i]};
+          sum += static_cast<double>(ao[i]);
           lowest = std::min(lowest, ao[i]);
           ++count;
         }
@@ -364,7 +365,7 @@ TEST_CASE("SSAO darkens a concave crease, recovers beyond R, and leaves a convex
     }
   }
   for (std::size_t i = 0; i < ao.size(); ++i) {
-    if (concave.feature_distance[i] > 1.05 * double{s.radius}) {
+    if (concave.feature_distance[i] > 1.05 * static_cast<double>(s.radius)) {
       INFO("pixel " << i << " distance " << concave.feature_distance[i]);
       REQUIRE(ao[i] >= 0.96f);  // at most one boundary sample in 32, as on the tilted plane
     }
@@ -544,7 +545,7 @@ TEST_CASE("AO passes: scalar, AVX2 and AVX-512 agree, thread counts are bit-iden
   const std::vector<float> ssao1 = run_ssao(1, SimdRequest::kScalar, scene, p, s);
   const std::vector<float> unsharp1 = run_unsharp(1, scene, p, u);
   double mean = 0.0;
-  for (float v : hbao1) mean += double{v};
+  for (float v : hbao1) mean += static_cast<double>(v);
   REQUIRE(mean / static_cast<double>(hbao1.size()) < 0.99);  // there is occlusion to compare
   for (int threads : {2, 7}) {
     INFO("threads " << threads);

@@ -101,7 +101,7 @@ double mean_abs_difference(const std::vector<float>& a, const std::vector<float>
   std::size_t count = 0;
   for (std::size_t i = 0; i < g.pixel_count(); ++i) {
     if (!(g.depth[i] > 0.0f)) continue;
-    sum += std::abs(double{a[i]} - double{b[i]});
+    sum += std::abs(static_cast<double>(a[i]) - static_cast<double>(b[i]));
     ++count;
   }
   return count == 0 ? 0.0 : sum / static_cast<double>(count);
@@ -112,7 +112,7 @@ double mean_foreground(const std::vector<float>& ao, const GBuffer& g) {
   std::size_t count = 0;
   for (std::size_t i = 0; i < g.pixel_count(); ++i) {
     if (!(g.depth[i] > 0.0f)) continue;
-    sum += double{ao[i]};
+    sum += static_cast<double>(ao[i]);
     ++count;
   }
   return count == 0 ? 1.0 : sum / static_cast<double>(count);
@@ -589,7 +589,7 @@ TEST_CASE("no halo: occlusion on a near object does not bleed onto the far wall 
       REQUIRE(darkest < 0.8f);
       // R at the wall's depth, in pixels (the focal length in pixels is (H/2)/tan(30 deg)).
       const double focal = 0.5 * height / std::tan(30.0 * 3.14159265358979 / 180.0);
-      const double radius_pixels = double{radius} * focal / 12.0;
+      const double radius_pixels = static_cast<double>(radius) * focal / 12.0;
       std::size_t wall = 0, wall_beyond_r = 0, dark_beyond_r = 0, dark_next_to_object = 0;
       float lowest_beyond_r = 1.0f;
       for (int y = 0; y < height; ++y) {

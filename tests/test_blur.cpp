@@ -85,10 +85,11 @@ std::vector<float> reference_blur(const GBuffer& g, const std::vector<float>& ao
           if (tx < 0 || ty < 0 || tx >= g.width || ty >= g.height) continue;
           const float zi = g.depth[at(g, tx, ty)];
           if (!foreground(zi)) continue;
-          const double dz = (double{zi} - double{zc}) / double{zc};
+          const double dz =
+              (static_cast<double>(zi) - static_cast<double>(zc)) / static_cast<double>(zc);
           const double w =
               std::exp(-i * i / (2.0 * sigma * sigma)) * std::exp(-sharpness * dz * dz);
-          sum += w * double{in[at(g, tx, ty)]};
+          sum += w * static_cast<double>(in[at(g, tx, ty)]);
           weights += w;
         }
         result[at(g, x, y)] = static_cast<float>(sum / weights);
@@ -247,8 +248,9 @@ FloatingValley floating_valley(int width, int height) {
   const glm::dvec3 crease(0.0, 0.0, -5.0);
   for (int y = 0; y < height; ++y) {
     for (int x = 0; x < width; ++x) {
-      const glm::dvec3 dir(((x + 0.5) * 2.0 / width - 1.0) * double{p.tan_half_fov_x},
-                           (1.0 - (y + 0.5) * 2.0 / height) * double{p.tan_half_fov_y}, -1.0);
+      const glm::dvec3 dir(((x + 0.5) * 2.0 / width - 1.0) * static_cast<double>(p.tan_half_fov_x),
+                           (1.0 - (y + 0.5) * 2.0 / height) * static_cast<double>(p.tan_half_fov_y),
+                           -1.0);
       double best = 12.0;  // the wall z = -12 (t = depth since dir.z = -1)
       glm::dvec3 normal(0.0, 0.0, 1.0);
       bool wall = true;

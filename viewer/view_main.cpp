@@ -488,7 +488,8 @@ class Viewer {
             fixed(t.blur_ms, 2) + "  shade " + fixed(t.shade_ms, 2) + " ms",
         "frame " + fixed(t.frame_ms, 2) + " ms  present " + fixed(present_ms_, 2) + " ms  " +
             fixed(total_ms > 0.0 ? 1000.0 / total_ms : 0.0, 1) + " fps",
-        "ao " + std::string(to_string(s.ao.mode)) + "  r " + fixed(s.ao.radius, 4) + "  dirs " +
+        "ao " + std::string(to_string(s.ao.mode)) + "  r " +
+            fixed(static_cast<double>(s.ao.radius), 4) + "  dirs " +
             std::to_string(s.ao.hbao.directions) + "  steps " + std::to_string(s.ao.hbao.steps) +
             "  samples " +
             std::to_string(s.ao.mode == AoMode::kRaytrace ? s.ao.raytrace_samples

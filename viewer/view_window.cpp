@@ -120,7 +120,7 @@ void Window::translate(const void* raw, std::vector<InputEvent>& out) {
     }
     case SDL_MOUSEWHEEL: {
       input.type = InputEvent::Type::kWheel;
-      const double notches = event.wheel.preciseY;
+      const double notches = static_cast<double>(event.wheel.preciseY);
       input.wheel = event.wheel.direction == SDL_MOUSEWHEEL_FLIPPED ? -notches : notches;
       if (input.wheel == 0.0) return;
       break;
