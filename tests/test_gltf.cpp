@@ -740,6 +740,21 @@ TEST_CASE("refusals name the file and the culprit in one line", "[gltf]") {
   }
 }
 
+TEST_CASE("a POSITION accessor with no elements is refused without undefined behaviour", "[gltf]") {
+  // Found by fuzz_gltf (CI, 2026-12-16): count 0 made the loader memcpy from a null pointer,
+  // which UBSan reports even for 0 bytes. Under the sanitizer build this test fails without the
+  // guard; everywhere it checks the one-line refusal.
+  const std::string text =
+      R"json({"accessors":[{"bufferView":0,"componentType":5126,"count":0,"type":"VEC3","max":[0.5,0.5,0.0],"min":[-0.5,-0.5,0.0],"name":"Positions Accessor"},{"bufferView":1,"componentType":5125,"count":6,"type":"SCALAR","name":"Indices Accessor"}],"asset":{"generator":"glTF Asset Generator","version":"2.0"},"buffers":[{"uri":"data:application/octet-stream;base64,AAAAPwAAAL8AAAAAAAAAvwAAAL8AAAAAAAAAvwAAAD8AAAAAAAAAPwAAAD8AAAAAAQAAAAAAAAADAAAAAQAAAAMAAAACAAAA","byteLength":72}],"bufferViews":[{"buffer":0,"byteLength":48,"name":"Positions"},{"buffer":0,"byteOffset":48,"byteLength":24,"name":"Indices"}],"meshes":[{"primitives":[{"attributes":{"POSITION":0},"indices":1}]}],"nodes":[{"mesh":0}],"scene":0,"scenes":[{"nodes":[0]}]})json";
+  Scene scene;
+  const Status status = softao::load_gltf_from_memory(
+      reinterpret_cast<const unsigned char*>(text.data()), text.size(), "", false, scene);
+  REQUIRE_FALSE(status.ok());
+  INFO(status.message());
+  REQUIRE(status.message().find("index value 1 >= vertex count 0") != std::string::npos);
+  REQUIRE(status.message().find('\n') == std::string::npos);
+}
+
 TEST_CASE("external buffers next to the file load from the scene folder", "[gltf]") {
   const Scene scene = load_ok(single_triangle().write_split("split"));
   CHECK(scene.triangle_count() == 1);

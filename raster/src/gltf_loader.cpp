@@ -1060,7 +1060,11 @@ class SceneBuilder {
       }
     }
     positions.resize(values.size() / 3);
-    std::memcpy(positions.data(), values.data(), positions.size() * sizeof(glm::vec3));
+    // An accessor may hold no elements: memcpy's pointers must not be null even for 0 bytes
+    // (UBSan, found by fuzz_gltf).
+    if (!positions.empty()) {
+      std::memcpy(positions.data(), values.data(), positions.size() * sizeof(glm::vec3));
+    }
     return Status();
   }
 
