@@ -481,6 +481,18 @@ std::size_t depth_mismatches(const softao::GBuffer& a, const softao::GBuffer& b,
   return mismatches;
 }
 
+// A small frame from the origin looking down -Z with every output on, for hand-built scenes.
+softao::FrameSettings origin_settings(int width, int height) {
+  softao::FrameSettings settings;
+  settings.width = width;
+  settings.height = height;
+  settings.camera.eye = {0, 0, 0};
+  settings.camera.target = {0, 0, -1};
+  settings.ao.radius = 0.5f;
+  settings.outputs = {true, true, true};
+  return settings;
+}
+
 Scene triangles_scene(const std::vector<glm::vec3>& positions, bool double_sided = true) {
   Scene scene;
   softao::Material material;
@@ -772,15 +784,9 @@ TEST_CASE("AO radius from 1e-6 to 1e6 of the scene size stays in [0, 1] without 
 
 TEST_CASE("slivers, needles, triangles through the eye plane and grazing views stay finite",
           "[hostile][numerics]") {
-  softao::FrameSettings settings;
-  settings.width = 128;
-  settings.height = 96;
-  settings.camera.eye = {0, 0, 0};
-  settings.camera.target = {0, 0, -1};
+  softao::FrameSettings settings = origin_settings(128, 96);
   settings.camera.znear = 0.01;
   settings.camera.zfar = 100.0;
-  settings.ao.radius = 0.5f;
-  settings.outputs = {true, true, true};
 
   SECTION("needles and slivers") {
     std::vector<glm::vec3> p;
@@ -840,13 +846,7 @@ TEST_CASE("NaN and Inf vertices through the library API are dropped, never drawn
   const std::vector<glm::vec3> p = {{nan, 0, -2}, {1, 0, -2},      {0, 1, -2},     {-1, 0, -2},
                                     {inf, 0, -2}, {0, 1, -2},      {0, 0, -inf},   {1, 1, -2},
                                     {0, -1, -2},  {-50, -50, -20}, {50, -50, -20}, {0, 50, -20}};
-  softao::FrameSettings settings;
-  settings.width = 64;
-  settings.height = 48;
-  settings.camera.eye = {0, 0, 0};
-  settings.camera.target = {0, 0, -1};
-  settings.ao.radius = 0.5f;
-  settings.outputs = {true, true, true};
+  const softao::FrameSettings settings = origin_settings(64, 48);
   const Frame frame = render_frame(triangles_scene(p), settings);
   check_frame_sane(frame);
   CHECK(frame.timings.raster.triangles_dropped == 3);
@@ -861,13 +861,7 @@ TEST_CASE("hand-built scenes with broken references get an error naming the culp
   // The loaders validate what they build; an embedder's scene reaches the rasterizer as it is.
   // Under ASan an out-of-bounds read here would fail the test.
   const std::vector<glm::vec3> p = {{-1, -1, -3}, {1, -1, -3}, {0, 1, -3}};
-  softao::FrameSettings settings;
-  settings.width = 64;
-  settings.height = 48;
-  settings.camera.eye = {0, 0, 0};
-  settings.camera.target = {0, 0, -1};
-  settings.ao.radius = 0.5f;
-  settings.outputs = {true, true, true};
+  const softao::FrameSettings settings = origin_settings(64, 48);
   auto context = softao::test::make_context(2);
   softao::Renderer renderer(*context);
   const auto fails_with = [&](const Scene& scene, const std::string& needle) {

@@ -22,16 +22,18 @@ using softao::test::same_bits;
 
 namespace {
 
+// Normals and materials resolved; `stats`, when given, receives the frame's counters.
 GBuffer render(const Scene& scene, const Camera& camera, int w, int h, int threads,
-               SimdRequest simd, bool fragments) {
+               SimdRequest simd, bool fragments, RasterStats* stats = nullptr) {
   auto context = test::make_context(threads, simd);
   Rasterizer rasterizer(*context);
   GBuffer g;
-  RasterStats stats;
+  RasterStats local;
   GBufferChannels channels;
   channels.normals = channels.materials = true;
   channels.fragments = fragments;
-  const Status status = rasterizer.render(scene, camera, w, h, channels, g, stats);
+  const Status status =
+      rasterizer.render(scene, camera, w, h, channels, g, stats != nullptr ? *stats : local);
   INFO(status.message());
   REQUIRE(status.ok());
   return g;
@@ -152,13 +154,8 @@ TEST_CASE("each tile draws its pieces nearest first, so ones hidden by a later p
   const Camera cam = origin_camera(0.5, 20.0, 90.0);
   for (SimdRequest simd : test::available_simd()) {
     INFO("simd " << static_cast<int>(simd));
-    auto context = test::make_context(2, simd);
-    Rasterizer rasterizer(*context);
-    GBufferChannels channels;
-    channels.materials = true;
-    GBuffer g;
     RasterStats stats;
-    REQUIRE(rasterizer.render(soup.scene, cam, 256, 192, channels, g, stats).ok());
+    const GBuffer g = render(soup.scene, cam, 256, 192, 2, simd, false, &stats);
     for (std::uint16_t m : g.material) REQUIRE(m == front);
     // The front triangle is binned to all 4 × 3 tiles; every other pair is a far triangle's, and
     // all of them are hidden.
@@ -174,20 +171,15 @@ TEST_CASE("tiles whose pieces barely overlap keep submission order", "[raster]")
   // counting kernel (which never skips anything).
   Soup soup;
   for (int i = 0; i < 40; ++i) {
-    const glm::vec3 c(-6.0f + 0.3f * static_cast<float>(i % 40),
-                      -3.0f + 0.15f * static_cast<float>(i), -10.0f);
+    const glm::vec3 c(-6.0f + 0.3f * static_cast<float>(i), -3.0f + 0.15f * static_cast<float>(i),
+                      -10.0f);
     soup.add(c, c + glm::vec3(0.2f, 0.0f, 0.0f), c + glm::vec3(0.0f, 0.2f, 0.1f));
   }
   const Camera cam = origin_camera(0.5, 20.0, 90.0);
   for (SimdRequest simd : test::available_simd()) {
     INFO("simd " << static_cast<int>(simd));
-    auto context = test::make_context(2, simd);
-    Rasterizer rasterizer(*context);
-    GBufferChannels channels;
-    channels.normals = channels.materials = true;
-    GBuffer g;
     RasterStats stats;
-    REQUIRE(rasterizer.render(soup.scene, cam, 256, 192, channels, g, stats).ok());
+    const GBuffer g = render(soup.scene, cam, 256, 192, 2, simd, false, &stats);
     REQUIRE(stats.tile_pieces >= 40);
     REQUIRE(stats.tiles_nearest_first == 0);
     require_identical(g, render(soup.scene, cam, 256, 192, 1, SimdRequest::kScalar, true));

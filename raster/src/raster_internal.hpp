@@ -112,6 +112,9 @@ struct alignas(64) Chunk {
   // The tiles its pieces are binned to lie in [tile_x0, tile_x1] × [tile_y0, tile_y1] (empty when
   // x0 > x1), so a tile skips the chunks that cannot hold any of its pieces.
   int tile_x0 = 0, tile_x1 = -1, tile_y0 = 0, tile_y1 = -1;
+  bool misses_tile(int tx, int ty) const {
+    return tx < tile_x0 || tx > tile_x1 || ty < tile_y0 || ty > tile_y1;
+  }
   std::uint64_t rasterized = 0, dropped = 0, culled = 0;
   std::uint32_t first_id = 0;  // global id of setups[0]: ids are dense over the frame
   // The first mesh whose triangles in this chunk name a vertex it does not have, and the largest

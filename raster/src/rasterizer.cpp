@@ -124,10 +124,9 @@ Status Rasterizer::Impl::prepare_instances(const Scene& scene, const Camera& cam
   std::size_t first_vertex = 0, first_triangle = 0;
   for (std::size_t i = 0; i < n; ++i) {
     const Instance& inst = scene.instances[i];
+    // The first bad instance is this one; Scene names it the way validate() does.
     if (inst.mesh >= scene.meshes.size()) {
-      return Status::error("scene: instance " + std::to_string(i) + ": mesh " +
-                           std::to_string(inst.mesh) + " out of range (" +
-                           std::to_string(scene.meshes.size()) + " meshes)");
+      return Status::error("scene: " + scene.validate_references().message());
     }
     const Mesh& mesh = scene.meshes[inst.mesh];
     InstanceRange& r = instances[i];
@@ -294,13 +293,7 @@ Status Rasterizer::render(const Scene& scene, const Camera& camera, int width, i
   // meshes' materials here, the instances' meshes in prepare_instances, vertex indices in setup),
   // so a bad one is an error rather than an out-of-bounds read, and no pass over 1e5 instances
   // is added for it.
-  for (std::size_t m = 0; m < scene.meshes.size(); ++m) {
-    if (scene.meshes[m].material >= scene.materials.size()) {
-      return Status::error("scene: mesh " + std::to_string(m) + ": material " +
-                           std::to_string(scene.meshes[m].material) + " out of range (" +
-                           std::to_string(scene.materials.size()) + " materials)");
-    }
-  }
+  if (Status s = scene.validate_mesh_materials(); !s) return Status::error("scene: " + s.message());
   Impl& im = *impl_;
   stats = RasterStats{};
 

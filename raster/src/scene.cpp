@@ -122,7 +122,7 @@ Status Scene::validate() const {
   return Status();
 }
 
-Status Scene::validate_references() const {
+Status Scene::validate_mesh_materials() const {
   for (std::size_t m = 0; m < meshes.size(); ++m) {
     if (meshes[m].material >= materials.size()) {
       return Status::error(mesh_label(*this, m) + ": material " +
@@ -130,6 +130,11 @@ Status Scene::validate_references() const {
                            std::to_string(materials.size()) + " materials)");
     }
   }
+  return Status();
+}
+
+Status Scene::validate_references() const {
+  if (Status s = validate_mesh_materials(); !s) return s;
   for (std::size_t i = 0; i < instances.size(); ++i) {
     if (instances[i].mesh >= meshes.size()) {
       return Status::error("instance " + std::to_string(i) + ": mesh " +

@@ -303,20 +303,20 @@ class ChunkBuilder {
     const int tx0 = t.min_x / kTileSize, tx1 = t.max_x / kTileSize;
     const int ty0 = t.min_y / kTileSize, ty1 = t.max_y / kTileSize;
     const std::uint32_t id = static_cast<std::uint32_t>(local);
+    // Each binned tile's overdraw estimate gets the box's area, at most one tile's (exact for a
+    // piece inside one tile; a rough share is enough for the others).
+    const std::uint32_t tile_share = static_cast<std::uint32_t>(std::min<std::int64_t>(
+        std::int64_t{t.max_x - t.min_x + 1} * (t.max_y - t.min_y + 1), kTileSize * kTileSize));
     if (tx0 == tx1 && ty0 == ty1) {  // most pieces lie in one tile
       reserve_pairs(1);
       const int tile = ty0 * tiles_x_ + tx0;
       pairs_[pair_count_++] = (static_cast<std::uint32_t>(tile) << 16) | id;
-      bin_area_[tile] +=
-          static_cast<std::uint32_t>((t.max_x - t.min_x + 1) * (t.max_y - t.min_y + 1));
+      bin_area_[tile] += tile_share;
     } else {
       reserve_pairs(static_cast<std::size_t>(tx1 - tx0 + 1) *
                     static_cast<std::size_t>(ty1 - ty0 + 1));
       std::uint32_t* out = pairs_ + pair_count_;
       const bool test_tiles = (tx1 - tx0) > 1 && (ty1 - ty0) > 1;
-      // The overdraw estimate only needs a rough share: the box's area, at most one tile's.
-      const std::uint32_t tile_share = static_cast<std::uint32_t>(std::min<std::int64_t>(
-          std::int64_t{t.max_x - t.min_x + 1} * (t.max_y - t.min_y + 1), kTileSize * kTileSize));
       for (int ty = ty0; ty <= ty1; ++ty) {
         for (int tx = tx0; tx <= tx1; ++tx) {
           if (test_tiles && !overlaps_tile(t, tx * kTileSize, ty * kTileSize)) continue;

@@ -779,11 +779,11 @@ class OutputPrefetch {
 inline OutputPrefetch output_prefetch(const RasterTargets& targets, const ResolveOutputs& out,
                                       int tx, int ty) {
   OutputPrefetch p;
+  if (out.reduced == nullptr) return p;
   const int width = targets.width;
   const int x0 = tx * kTileSize, y0 = ty * kTileSize;
   const int cols = (x0 + kTileSize < width ? x0 + kTileSize : width) - x0;
   const int rows = (y0 + kTileSize < targets.height ? y0 + kTileSize : targets.height) - y0;
-  if (out.reduced == nullptr) return p;
   p.add(out.depth + static_cast<std::size_t>(y0) * width + x0, static_cast<std::size_t>(width),
         rows, cols);
   const ReducedOutputs& r = *out.reduced;
@@ -826,9 +826,7 @@ inline TileLoad tile_load(const std::vector<Chunk>& chunks, int tx, int ty, int 
   for (const Chunk& chunk : chunks) {
     // A chunk's triangles are neighbours in submission order, mostly near each other on screen:
     // its tile box skips it without touching its per-tile arrays (scattered over 2 KB each).
-    if (tx < chunk.tile_x0 || tx > chunk.tile_x1 || ty < chunk.tile_y0 || ty > chunk.tile_y1) {
-      continue;
-    }
+    if (chunk.misses_tile(tx, ty)) continue;
     load.pieces += chunk.bin_start[tile + 1] - chunk.bin_start[tile];
     load.area += chunk.bin_area[tile];
   }
@@ -852,9 +850,7 @@ inline void order_tile_pieces(const std::vector<Chunk>& chunks, int tx, int ty, 
   std::size_t n = 0;
   for (std::size_t c = 0; c < chunks.size(); ++c) {
     const Chunk& chunk = chunks[c];
-    if (tx < chunk.tile_x0 || tx > chunk.tile_x1 || ty < chunk.tile_y0 || ty > chunk.tile_y1) {
-      continue;
-    }
+    if (chunk.misses_tile(tx, ty)) continue;
     const std::uint32_t end = chunk.bin_start[tile + 1];
     for (std::uint32_t k = chunk.bin_start[tile]; k < end; ++k) {
       const std::uint32_t item = chunk.bin_items[k];  // key << 16 | local

@@ -6,8 +6,8 @@
 //                   count): near/far and guard-band clipping, back-face culling, snapping to
 //                   8-bit sub-pixel fixed point, then binning into 64×64 tiles
 //   3. raster     — per tile: its pieces nearest first (hierarchical Z then hides what lies
-//                   behind), 8×8 blocks with trivial accept/reject, 8-pixel rows with exact integer edge functions (top-left
-//                   rule) and an early reverse depth test on 1/w
+//                   behind), 8×8 blocks with trivial accept/reject, 8-pixel rows with exact
+//                   integer edge functions (top-left rule) and an early reverse depth test on 1/w
 //   4. resolve    — per tile, right after its raster step while it is in cache: linear depth,
 //                   and only the requested channels (normals, materials); on request, after
 //                   the frame, also a reduced G-buffer for half/quarter-resolution passes

@@ -71,6 +71,8 @@ struct Scene {
   // mesh references. (Rasterizer::render makes the same checks, and checks vertex indices, as it
   // reads them, so a hand-built scene that breaks them gets an error, not an out-of-bounds read.)
   Status validate_references() const;
+  // Its first half: every mesh's material reference.
+  Status validate_mesh_materials() const;
 };
 
 // Loads a .gltf or .glb file (default scene, node hierarchy, TRIANGLES/STRIP/FAN primitives).
