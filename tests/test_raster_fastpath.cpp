@@ -495,6 +495,57 @@ TEST_CASE("the block walk covers exactly the pixel centres of the integer edge f
   }
 }
 
+TEST_CASE("pieces 8 to 16 pixels wide, drawn as two spans, cover exactly their pixel centres",
+          "[raster][threads]") {
+  // As the block-walk test, with every triangle's snapped x extent in [8, 16) pixels (two spans
+  // per row) and many boxes ending in the last 8 columns of a tile, where the right-hand span
+  // is moved left to stay in the tile and must not draw or count its neighbour's columns.
+  const int size = 512;
+  const double half = 128.0 * size;
+  std::mt19937 rng(23);
+  Soup soup;
+  std::vector<std::uint16_t> expected(static_cast<std::size_t>(size) * size, 0);
+  int placed = 0;
+  while (placed < 600) {
+    const std::int64_t width =
+        8 * 256 + static_cast<std::int64_t>(rng() % (8 * 256));  // [8, 16) px
+    const std::int64_t height = 256 + static_cast<std::int64_t>(rng() % (40 * 256));
+    // Left ends anywhere, or 49..63 pixels into a tile so the box reaches its last columns.
+    const std::int64_t tile = static_cast<std::int64_t>(rng() % 7) * 64 * 256;
+    const std::int64_t left = placed % 2 == 0
+                                  ? static_cast<std::int64_t>(rng() % ((size - 20) * 256))
+                                  : tile + (49 + static_cast<std::int64_t>(rng() % 15)) * 256 +
+                                        static_cast<std::int64_t>(rng() % 256);
+    const std::int64_t top = static_cast<std::int64_t>(rng() % ((size - 48) * 256));
+    SnappedTriangle t{};
+    // One vertex on each side of the extent, the third in between: the extent is exactly width.
+    t.x[0] = left;
+    t.y[0] = top + static_cast<std::int64_t>(rng() % static_cast<std::uint32_t>(height));
+    t.x[1] = left + width;
+    t.y[1] = top + static_cast<std::int64_t>(rng() % static_cast<std::uint32_t>(height));
+    t.x[2] = left + static_cast<std::int64_t>(rng() % static_cast<std::uint32_t>(width));
+    t.y[2] = rng() % 2 == 0 ? top : top + height;
+    if (t.x[1] >= size * 256) continue;
+    auto world = [&](int v) {
+      return glm::vec3(static_cast<float>((static_cast<double>(t.x[v]) - half) / half),
+                       static_cast<float>((half - static_cast<double>(t.y[v])) / half), -1.0f);
+    };
+    soup.add(world(0), world(1), world(2));
+    count_coverage(t, size, expected);
+    ++placed;
+  }
+  const Camera cam = origin_camera(0.5, 20.0, 90.0);
+  for (SimdRequest simd : test::available_simd()) {
+    for (int threads : {1, 2}) {
+      INFO("simd " << static_cast<int>(simd) << " threads " << threads);
+      const GBuffer g = render(soup.scene, cam, size, size, threads, simd, true);
+      std::size_t mismatches = 0;
+      for (std::size_t i = 0; i < expected.size(); ++i) mismatches += g.fragments[i] != expected[i];
+      REQUIRE(mismatches == 0);
+    }
+  }
+}
+
 TEST_CASE("transform tasks: thousands of small instances around a large mesh all land in place",
           "[raster][threads]") {
   // 5000 small quads (20000 vertices: more than one transform batch of small instances, so they

@@ -20,8 +20,13 @@ inline constexpr int kSubpixel = 1 << kSubpixelBits;
 // fit int32 with room to spare, and edge functions at any pixel fit int64.
 inline constexpr float kGuardBandPixels = 16000.0f;
 
-inline constexpr int kTileSize = 64;  // pixels; a tile is one parallel raster task
-inline constexpr int kBlockSize = 8;  // pixels; the unit of trivial accept/reject
+inline constexpr int kTileSize = 64;   // pixels; a tile is one parallel raster task
+inline constexpr int kBlockSize = 8;   // pixels; the unit of trivial accept/reject
+inline constexpr int kSpanPixels = 8;  // pixels per span (a row of a narrow piece)
+// Pieces whose snapped x extent is under kMaxSpans spans are drawn as spans, not 8×8 blocks. Two:
+// on sponza 1080p the 11.5k drawn pieces 9–16 pixels wide then skip the blocks' per-block set-up
+// (tile stage −2.2% instructions, AVX2, callgrind); three or four spans saved less (−2.0%, −1.4%).
+inline constexpr int kMaxSpans = 2;
 // Triangles per setup/binning chunk. Fixed, so the work split (and the order of triangles within
 // every tile) never depends on the thread count.
 inline constexpr std::size_t kChunkTriangles = 4096;
@@ -76,8 +81,9 @@ struct alignas(16) TriangleSetup {  // 16-aligned for the streaming stores of se
   double depth_origin;              // 1/w at pixel (0, 0)'s centre (plane equation, extrapolated)
   double depth_dx, depth_dy;        // 1/w change per pixel
   std::int32_t min_x, min_y, max_x, max_y;  // pixel bounding box, clamped to the image
-  // Snapped x extent under 8 pixels: the tile kernel takes the one-span-per-row path.
-  bool narrow;
+  // The tile kernel draws the piece as this many 8-pixel spans side by side per row (its snapped
+  // x extent is under 8 · spans pixels), or in 8×8 blocks when 0 (kMaxSpans).
+  std::uint8_t spans;
   // Upper bound of every 1/w the kernels compute for the piece (setup.cpp's depth_bound): the
   // hierarchical-Z test of a whole piece needs no plane evaluation.
   float depth_bound;

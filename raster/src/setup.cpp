@@ -281,7 +281,9 @@ class ChunkBuilder {
     t.max_x = std::min(floor_div_subpixel(max_x - kHalf), last_x_);
     t.max_y = std::min(floor_div_subpixel(max_y - kHalf), last_y_);
     if (t.min_x > t.max_x || t.min_y > t.max_y) return false;
-    t.narrow = max_x - min_x < 8 * kSubpixel;
+    // As many 8-pixel spans side by side as its snapped x extent needs, up to kMaxSpans.
+    const std::int32_t spans = (max_x - min_x) / (kSpanPixels * kSubpixel) + 1;
+    t.spans = static_cast<std::uint8_t>(spans <= kMaxSpans ? spans : 0);
 
     edge(t, 0, v0, v1);
     edge(t, 1, v1, v2);

@@ -371,9 +371,10 @@ inline void raster_block(const TriangleSetup& t, const BlockLanes& lanes, const 
   if (written != 0) hiz.dirty |= std::uint64_t{1} << block;
 }
 
-// Rows y0..y1 of a narrow triangle, as one 8-pixel span per row starting at span_x (from the
-// vector holding row y0). Narrow triangles have x deltas under 8 pixels, which bounds every edge
-// value in the span to int32.
+// Rows y0..y1 of a narrow triangle, columns x0..x1 of one 8-pixel span per row starting at
+// span_x (from the vector holding row y0). Narrow triangles have x deltas under 16 pixels
+// (kMaxSpans) and the span starts inside their box, which bounds every edge value in the span
+// below 2^30: int32.
 template <bool kCountFragments>
 inline void raster_span_rows(const TriangleSetup& t, int span_x, int x0, int x1, int y0, int y1,
                              std::uint32_t id, const TileView& view, TileHiZ& hiz) {
@@ -965,11 +966,16 @@ inline void raster_tile(const std::vector<Chunk>& chunks, int tx, int ty, Raster
         continue;
       }
     }
-    if (t.narrow) {
-      // At most 8 pixels wide: one 8-pixel span per row, kept inside this tile.
-      const int span_x =
-          x0 < tile_x0 + kTileSize - kBlockSize ? x0 : tile_x0 + kTileSize - kBlockSize;
-      raster_span_rows<kCountFragments>(t, span_x, x0, x1, y0, y1, id, view, hiz);
+    if (t.spans != 0) {
+      // Narrow: 8-pixel spans side by side, kept inside this tile. They cover disjoint columns
+      // (one moved left to stay in the tile masks the lanes of its neighbour), so no pixel is
+      // drawn or counted twice, and each starts inside the piece's box.
+      const int last = tile_x0 + kTileSize - kSpanPixels;
+      for (int begin = x0; begin <= x1; begin += kSpanPixels) {
+        const int end = x1 < begin + kSpanPixels - 1 ? x1 : begin + kSpanPixels - 1;
+        raster_span_rows<kCountFragments>(t, begin < last ? begin : last, begin, end, y0, y1, id,
+                                          view, hiz);
+      }
       continue;
     }
     raster_blocks<kCountFragments>(t, x0, x1, y0, y1, id, view, hiz);
