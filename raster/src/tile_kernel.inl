@@ -341,6 +341,7 @@ inline void raster_block(const TriangleSetup& t, const BlockLanes& lanes, const 
   // pointers are locals: the vector stores may alias anything, so fields read through `view`
   // would be reloaded every row. A block inside all three edges (29% of those walked on sponza)
   // takes a loop without edge arithmetic: its coverage is `in_x` on every row.
+  vfloat farthest = splat(__builtin_inff());
   const auto walk_rows = [&](auto whole_block) {
     const std::size_t stride = view.stride, row_step = stride * kRowsPerVector;
     std::size_t offset = view.at(bx, by);
@@ -354,9 +355,12 @@ inline void raster_block(const TriangleSetup& t, const BlockLanes& lanes, const 
       }
       if constexpr (kCountFragments) count_fragments(view, offset, covered);
       const vfloat depth = rows_depth(depth_base, lanes.depth_step_y, j, lanes.depth_lanes);
-      const vmask pass = covered & (depth > load_rows8(depth_ptr, stride));
+      const vfloat stored = load_rows8(depth_ptr, stride);
+      const vmask pass = covered & (depth > stored);
       merge_rows8(depth_ptr, stride, pass, depth);
       merge_rows8(id_ptr, stride, pass, lanes.id_lanes);
+      // The block's rows as they now are: every one of its 64 pixels passes through here.
+      farthest = min(farthest, select(pass, depth, stored));
       written |= bits(pass);
       if constexpr (!decltype(whole_block)::value) {
         for (int e = 0; e < 3; ++e) edge_row[e] = edge_row[e] + lanes.edge_dy[e];
@@ -368,7 +372,13 @@ inline void raster_block(const TriangleSetup& t, const BlockLanes& lanes, const 
     return written;
   };
   const int written = whole ? walk_rows(std::true_type{}) : walk_rows(std::false_type{});
-  if (written != 0) hiz.dirty |= std::uint64_t{1} << block;
+  // The walk has read and merged the whole block, so its bound is known exactly, here: no dirty
+  // mark and no re-read of 64 depths by the next piece (the dirty test was the tile stage's most
+  // mispredicted branch). The same value the re-read would compute, since min is exact.
+  if (written != 0) {
+    hiz.farthest[block] = reduce_min(farthest);
+    hiz.dirty &= ~(std::uint64_t{1} << block);
+  }
 }
 
 // Rows y0..y1 of a narrow triangle, columns x0..x1 of one 8-pixel span per row starting at
