@@ -162,6 +162,17 @@ inline float hiz_block(TileHiZ& hiz, const TileView& view, int block) {
   return hiz.farthest[block];
 }
 
+// The bits (one per block, row-major, kBlocksPerSide = 8 per row) of blocks [bx0, bx1] ×
+// [by0, by1], without loops: two loops of 1–2 iterations each mispredicted their exits.
+inline std::uint64_t block_box_bits(int bx0, int bx1, int by0, int by1) {
+  static_assert(kBlocksPerSide == 8, "one byte per block row");
+  const std::uint64_t columns = (std::uint64_t{2} << bx1) - (std::uint64_t{1} << bx0);
+  // Bytes by0..by1: all bits below byte by1 + 1, minus those below byte by0 (shifts stay < 64).
+  const std::uint64_t below_last = ~std::uint64_t{0} >> (8 * (kBlocksPerSide - 1 - by1));
+  const std::uint64_t below_first = (std::uint64_t{1} << (8 * by0)) - 1;
+  return columns * 0x0101010101010101ull & (below_last & ~below_first);
+}
+
 // Index of the block holding tile-local pixel (x, y).
 inline int hiz_index(int x, int y) {
   return block_of(y) * kBlocksPerSide + block_of(x);
@@ -192,21 +203,6 @@ struct DepthBound {
   }
 };
 
-// True when the triangle's pixels [x0, x1] × [y0, y1] (tile-clamped) all lie in blocks whose
-// stored depth is provably at least every depth it computes (its setup's depth_bound).
-inline bool hiz_occluded(TileHiZ& hiz, const TileView& view, const TriangleSetup& t, int x0, int y0,
-                         int x1, int y1) {
-  const float bound = t.depth_bound;
-  const int bx0 = block_of(x0 - hiz.tile_x0), bx1 = block_of(x1 - hiz.tile_x0);
-  const int by0 = block_of(y0 - hiz.tile_y0), by1 = block_of(y1 - hiz.tile_y0);
-  for (int by = by0; by <= by1; ++by) {
-    for (int bx = bx0; bx <= bx1; ++bx) {
-      if (!(bound <= hiz_block(hiz, view, by * kBlocksPerSide + bx))) return false;
-    }
-  }
-  return true;
-}
-
 // The largest depth_bound a piece with order key `key` (nearest_first_key) can have: its bits
 // with the 16 the key drops all set. -1 (no bound) for keys of negative, infinite or NaN bounds.
 inline float key_bound(std::uint16_t key) {
@@ -223,6 +219,17 @@ inline bool hiz_covers(TileHiZ& hiz, const TileView& view, std::uint64_t blocks,
     if (!(bound <= hiz_block(hiz, view, __builtin_ctzll(blocks)))) return false;
   }
   return true;
+}
+
+// True when the triangle's pixels [x0, x1] × [y0, y1] (tile-clamped) all lie in blocks whose
+// stored depth is provably at least every depth it computes (its setup's depth_bound).
+inline bool hiz_occluded(TileHiZ& hiz, const TileView& view, const TriangleSetup& t, int x0, int y0,
+                         int x1, int y1) {
+  // The blocks in row-major order, as nested loops would visit them, in one loop over bits.
+  return hiz_covers(hiz, view,
+                    block_box_bits(block_of(x0 - hiz.tile_x0), block_of(x1 - hiz.tile_x0),
+                                   block_of(y0 - hiz.tile_y0), block_of(y1 - hiz.tile_y0)),
+                    t.depth_bound);
 }
 
 // The blocks of tile (tile_x0, tile_y0) that hold image pixels: every piece's clamped box lies
@@ -437,11 +444,8 @@ inline void raster_span_rows(const TriangleSetup& t, int span_x, int x0, int x1,
   // usually one or two block rows. Marking all of them when any pixel passed costs one bound
   // re-read where a block row got none; tracking rows cost ~4 instructions on every row.
   if (written == 0) return;
-  const int bx0 = block_of(x0 - hiz.tile_x0), bx1 = block_of(x1 - hiz.tile_x0);
-  const int by0 = block_of(y0 - tile_y0), by1 = block_of(y1 - tile_y0);
-  for (int by = by0; by <= by1; ++by) {
-    for (int bx = bx0; bx <= bx1; ++bx) hiz.dirty |= std::uint64_t{1} << (by * kBlocksPerSide + bx);
-  }
+  hiz.dirty |= block_box_bits(block_of(x0 - hiz.tile_x0), block_of(x1 - hiz.tile_x0),
+                              block_of(y0 - tile_y0), block_of(y1 - tile_y0));
 }
 
 // The 8×8 blocks of a triangle's tile-clamped box [x0, x1] × [y0, y1]. The edge values step by
