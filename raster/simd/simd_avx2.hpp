@@ -204,6 +204,10 @@ inline void stream(float* p, vfloat a) {
   _mm_stream_ps(p, _mm256_castps256_ps128(a.v));
   _mm_stream_ps(p + 4, _mm256_extractf128_ps(a.v, 1));
 }
+// The same, p aligned to the vector (32 bytes): one non-temporal store.
+inline void stream_aligned(float* p, vfloat a) {
+  _mm256_stream_ps(p, a.v);
+}
 // Orders earlier stream() stores before later stores (another thread reads them next).
 inline void stream_fence() {
   _mm_sfence();

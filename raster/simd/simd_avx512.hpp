@@ -216,6 +216,10 @@ inline void stream(float* p, vfloat a) {
   _mm_stream_ps(p + 8, _mm512_extractf32x4_ps(a.v, 2));
   _mm_stream_ps(p + 12, _mm512_extractf32x4_ps(a.v, 3));
 }
+// The same, p aligned to the vector (64 bytes): one non-temporal store.
+inline void stream_aligned(float* p, vfloat a) {
+  _mm512_stream_ps(p, a.v);
+}
 // Orders earlier stream() stores before later stores (another thread reads them next).
 inline void stream_fence() {
   _mm_sfence();

@@ -287,6 +287,9 @@ inline vint bitcast_i(vfloat a) {
 inline void stream(float* p, vfloat a) {
   store(p, a);
 }
+inline void stream_aligned(float* p, vfloat a) {
+  store(p, a);
+}
 // Orders earlier stream() stores before later stores.
 inline void stream_fence() {}
 // Lanes [a, b] split by parity: even = a0 a2 ... b(n-2), odd = a1 a3 ... b(n-1).

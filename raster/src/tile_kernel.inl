@@ -491,32 +491,69 @@ inline void fetch_attributes(const FlatAttributes& attributes, vint id, vmask dr
   gather_records4(records, id, drawn, out);
 }
 
-// Stores a group of full-resolution normals, which the next reader takes once, in order (the AO
-// pass, at the centre pixel): whole 16-byte aligned groups skip the read-for-ownership with
-// non-temporal stores (24 MB at 1080p: -30% raster time there, NOTES), others are stored masked.
-// Depth is never streamed (HBAO gathers it at random right after), nor are the reduced planes
-// (their tile rows are two lines; streaming them measured slower). Callers end with
-// stream_fence().
-inline void store_normals(float* nx, float* ny, float* nz, vmask lanes, bool whole,
-                          const vfloat a[3]) {
-  const auto address_bits = reinterpret_cast<std::uintptr_t>(nx) |
-                            reinterpret_cast<std::uintptr_t>(ny) |
-                            reinterpret_cast<std::uintptr_t>(nz);
-  if (whole && (address_bits & 15) == 0) {
-    stream(nx, a[0]);
-    stream(ny, a[1]);
-    stream(nz, a[2]);
+// The full-resolution planes of one row of a tile being resolved (null: not resolved).
+struct ResolveRow {
+  float* depth;
+  float* normal_x;
+  float* normal_y;
+  float* normal_z;
+  std::uint16_t* material;
+  // Normals, which the next reader takes once, in order (the AO pass, at the centre pixel), go
+  // out with non-temporal stores where the row's groups start 16-byte aligned, which skips the
+  // read-for-ownership (24 MB at 1080p: -30% raster time there, NOTES). Depth is never streamed
+  // (HBAO gathers it at random right after), nor are the reduced planes (their tile rows are two
+  // lines; streaming them measured slower). Rows aligned to a whole vector (any width that is a
+  // multiple of 16, since the planes start on a cache line) take one store per vector.
+  enum class Stream { kNo, k16, kVector } stream_normals;
+};
+
+// Resolves the kLanes pixels from column x of a row (the first `count` of them when kFull is
+// false: the image's last group in a row, stored masked, since the next row's pixels may belong
+// to another thread's tile).
+template <bool kFull>
+inline void resolve_group(const TileView* view, const FlatAttributes& attributes,
+                          const ResolveRow& row, int x, int y, int count) {
+  const vint background = splat_i(static_cast<std::int32_t>(kBackgroundId));
+  const std::size_t src = view != nullptr ? view->at(x, y) : 0;
+  const vint id =
+      view != nullptr ? load_i(reinterpret_cast<const std::int32_t*>(view->ids + src)) : background;
+  const vmask drawn = !(id == background);
+  const vfloat inv_w = view != nullptr ? load(view->inv_w + src) : splat(1.0f);
+  const vfloat linear = select(drawn, splat(1.0f) / inv_w, splat(0.0f));
+  const vmask lanes = kFull ? vmask{} : mask_first(count);
+  if constexpr (kFull) {
+    store(row.depth + x, linear);
   } else {
-    store_masked(nx, lanes, a[0]);
-    store_masked(ny, lanes, a[1]);
-    store_masked(nz, lanes, a[2]);
+    store_masked(row.depth + x, lanes, linear);
+  }
+  if (row.normal_x == nullptr && row.material == nullptr) return;
+  vfloat a[4];
+  fetch_attributes(attributes, id, drawn, a);
+  if (row.normal_x != nullptr) {
+    float* const planes[3] = {row.normal_x + x, row.normal_y + x, row.normal_z + x};
+    for (int c = 0; c < 3; ++c) {
+      if constexpr (kFull) {
+        if (row.stream_normals == ResolveRow::Stream::kVector) {
+          stream_aligned(planes[c], a[c]);
+        } else if (row.stream_normals == ResolveRow::Stream::k16) {
+          stream(planes[c], a[c]);
+        } else {
+          store(planes[c], a[c]);
+        }
+      } else {
+        store_masked(planes[c], lanes, a[c]);
+      }
+    }
+  }
+  if (row.material != nullptr) {
+    store_u16_first(row.material + x, select(drawn, bitcast_i(a[3]), splat_i(0xFFFF)),
+                    kFull ? kLanes : count);
   }
 }
 
 // Linear depth = 1 / (1/w), face normals and material ids for one tile, read from `view` (null:
 // nothing was drawn into the tile); background gets 0 (and kNoMaterial). Output rows are tight
-// (stride = width): the last group of a row is stored masked, since the next row's pixels may
-// belong to another thread's tile. Ends with a store fence: other threads read the normals next.
+// (stride = width). Ends with a store fence: other threads read the normals next.
 inline void resolve_tile(const TileView* view, const RasterTargets& targets,
                          const FlatAttributes& attributes, int tx, int ty,
                          const ResolveOutputs& out) {
@@ -524,38 +561,24 @@ inline void resolve_tile(const TileView* view, const RasterTargets& targets,
   const int x0 = tx * kTileSize, y0 = ty * kTileSize;
   const int x1 = x0 + kTileSize < width ? x0 + kTileSize : width;
   const int y1 = y0 + kTileSize < targets.height ? y0 + kTileSize : targets.height;
-  const vint background = splat_i(static_cast<std::int32_t>(kBackgroundId));
-  const vint no_material = splat_i(0xFFFF);
-  // Locals, not `out`'s fields: the stores may alias them, so GCC would reload them per group.
-  float* const depth = out.depth;
-  float* const normal_x = out.normal_x;
-  float* const normal_y = out.normal_y;
-  float* const normal_z = out.normal_z;
-  std::uint16_t* const material = out.material;
-  const bool want_attributes = normal_x != nullptr || material != nullptr;
   for (int y = y0; y < y1; ++y) {
+    // Row pointers in a local: the stores may alias `out`'s fields, which GCC would reload.
     const std::size_t dst = static_cast<std::size_t>(y) * width;
-    for (int x = x0; x < x1; x += kLanes) {
-      const std::size_t src = view != nullptr ? view->at(x, y) : 0;
-      const vint id = view != nullptr
-                          ? load_i(reinterpret_cast<const std::int32_t*>(view->ids + src))
-                          : background;
-      const vmask drawn = !(id == background);
-      const vfloat inv_w = view != nullptr ? load(view->inv_w + src) : splat(1.0f);
-      const vfloat linear = select(drawn, splat(1.0f) / inv_w, splat(0.0f));
-      const vmask lanes = mask_first(x1 - x);
-      store_masked(depth + dst + x, lanes, linear);
-      if (!want_attributes) continue;
-      vfloat a[4];
-      fetch_attributes(attributes, id, drawn, a);
-      if (normal_x != nullptr) {
-        store_normals(normal_x + dst + x, normal_y + dst + x, normal_z + dst + x, lanes,
-                      x + kLanes <= x1, a);
-      }
-      if (material != nullptr) {
-        store_u16_first(material + dst + x, select(drawn, bitcast_i(a[3]), no_material), x1 - x);
-      }
+    const auto plane = [dst](auto* p) { return p != nullptr ? p + dst : nullptr; };
+    ResolveRow row{plane(out.depth),    plane(out.normal_x), plane(out.normal_y),
+                   plane(out.normal_z), plane(out.material), ResolveRow::Stream::kNo};
+    if (row.normal_x != nullptr) {
+      // x0 is a multiple of kLanes, so every group of the row shares its first one's alignment.
+      const auto bits = reinterpret_cast<std::uintptr_t>(row.normal_x + x0) |
+                        reinterpret_cast<std::uintptr_t>(row.normal_y + x0) |
+                        reinterpret_cast<std::uintptr_t>(row.normal_z + x0);
+      row.stream_normals = (bits & (sizeof(vfloat) - 1)) == 0 ? ResolveRow::Stream::kVector
+                           : (bits & 15) == 0                 ? ResolveRow::Stream::k16
+                                                              : ResolveRow::Stream::kNo;
     }
+    int x = x0;
+    for (; x + kLanes <= x1; x += kLanes) resolve_group<true>(view, attributes, row, x, y, kLanes);
+    if (x < x1) resolve_group<false>(view, attributes, row, x, y, x1 - x);
   }
   stream_fence();
 }
