@@ -973,16 +973,19 @@ inline void raster_tile(const std::vector<Chunk>& chunks, int tx, int ty, Raster
   // of one was the kernel's hottest instruction: fetch a few pieces ahead, further in nearest-
   // first order, which visits them in no address order.
   const std::size_t ahead = nearest_first ? kSortedPrefetchAhead : kPrefetchAhead;
+  // Nearest first: once the whole tile lies in front of piece k's bound, every later piece is
+  // hidden too (their bounds are no larger). Tried at k = 8, 16, 32, 64 and every 64th after.
+  std::size_t next_stop_test = nearest_first && !kCountFragments ? 8 : count;
   for (std::size_t k = 0; k < count; ++k) {
     prefetch_out.step(kOutputLinesPerPiece);
-    // Nearest first: once the whole tile lies in front of piece k's bound, every later piece is
-    // hidden too (their bounds are no larger). Tried at k = 8, 16, 32, ... and every 64th.
     if constexpr (!kCountFragments) {
-      if (nearest_first && k >= 8 && ((k & (k - 1)) == 0 || (k & 63) == 0) &&
-          hiz_covers(hiz, view, tile_blocks,
-                     key_bound(static_cast<std::uint16_t>(order[k] >> 48)))) {
-        scratch.pieces_hidden += count - k;
-        break;
+      if (k == next_stop_test) {
+        next_stop_test = k < 64 ? 2 * k : k + 64;
+        if (hiz_covers(hiz, view, tile_blocks,
+                       key_bound(static_cast<std::uint16_t>(order[k] >> 48)))) {
+          scratch.pieces_hidden += count - k;
+          break;
+        }
       }
     }
     if (k + ahead < count) {
