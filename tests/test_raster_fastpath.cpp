@@ -423,8 +423,19 @@ void count_coverage(SnappedTriangle t, int size, std::vector<std::uint16_t>& cou
     std::swap(t.x[1], t.x[2]);
     std::swap(t.y[1], t.y[2]);
   }
-  for (int py = 0; py < size; ++py) {
-    for (int px = 0; px < size; ++px) {
+  // Only the pixels of the triangle's box (plus one on each side) can be inside.
+  const auto first = [size](std::int64_t lo) {
+    return static_cast<int>(std::clamp<std::int64_t>(lo / 256 - 1, 0, size));
+  };
+  const auto last = [size](std::int64_t hi) {
+    return static_cast<int>(std::clamp<std::int64_t>(hi / 256 + 1, -1, size - 1));
+  };
+  const int px0 = first(std::min({t.x[0], t.x[1], t.x[2]}));
+  const int px1 = last(std::max({t.x[0], t.x[1], t.x[2]}));
+  const int py0 = first(std::min({t.y[0], t.y[1], t.y[2]}));
+  const int py1 = last(std::max({t.y[0], t.y[1], t.y[2]}));
+  for (int py = py0; py <= py1; ++py) {
+    for (int px = px0; px <= px1; ++px) {
       bool inside = true;
       for (int e = 0; e < 3 && inside; ++e) {
         const int f = (e + 1) % 3;
