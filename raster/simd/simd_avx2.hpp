@@ -319,5 +319,11 @@ inline vfloat load_rows8(const float* p, std::size_t /*stride*/) {
 inline void merge_rows8(float* p, std::size_t /*stride*/, vmask m, vfloat a) {
   store(p, select(m, a, load(p)));
 }
+// The same without reading the rows: a masked store. For rows that are not loaded again while
+// they are being drawn (the ids: only the resolve reads them, after the tile), whereas a load
+// right after a masked store to the same row cannot take its data from the store.
+inline void store_rows8(float* p, std::size_t /*stride*/, vmask m, vfloat a) {
+  store_masked(p, m, a);
+}
 
 }  // namespace softao::simd_avx2

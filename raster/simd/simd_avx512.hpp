@@ -282,5 +282,9 @@ inline void merge_rows8(float* p, std::size_t stride, vmask m, vfloat a) {
   _mm256_mask_storeu_ps(p + stride, static_cast<__mmask8>(m.v >> 8),
                         _mm512_extractf32x8_ps(a.v, 1));
 }
+// The same, named for rows that are not loaded again while they are being drawn (the ids).
+inline void store_rows8(float* p, std::size_t stride, vmask m, vfloat a) {
+  merge_rows8(p, stride, m, a);
+}
 
 }  // namespace softao::simd_avx512

@@ -360,6 +360,10 @@ inline vfloat load_rows8(const float* p, std::size_t /*stride*/) {
 inline void merge_rows8(float* p, std::size_t /*stride*/, vmask m, vfloat a) {
   store(p, select(m, a, load(p)));
 }
+// The same, named for rows that are not loaded again while they are being drawn (the ids).
+inline void store_rows8(float* p, std::size_t stride, vmask m, vfloat a) {
+  merge_rows8(p, stride, m, a);
+}
 
 #undef SOFTAO_LANES
 

@@ -365,7 +365,7 @@ inline void raster_block(const TriangleSetup& t, const BlockLanes& lanes, const 
       const vfloat stored = load_rows8(depth_ptr, stride);
       const vmask pass = covered & (depth > stored);
       merge_rows8(depth_ptr, stride, pass, depth);
-      merge_rows8(id_ptr, stride, pass, lanes.id_lanes);
+      store_rows8(id_ptr, stride, pass, lanes.id_lanes);
       // The block's rows as they now are: every one of its 64 pixels passes through here.
       farthest = min(farthest, select(pass, depth, stored));
       written |= bits(pass);
@@ -431,7 +431,7 @@ inline void raster_span_rows(const TriangleSetup& t, int span_x, int x0, int x1,
     const vfloat depth = rows_depth(depth_base, depth_step_y, y - y0, depth_lanes);
     const vmask pass = covered & (depth > load_rows8(depth_ptr, stride));
     merge_rows8(depth_ptr, stride, pass, depth);
-    merge_rows8(id_ptr, stride, pass, id_lanes);
+    store_rows8(id_ptr, stride, pass, id_lanes);
     written |= bits(pass);
     offset += row_step;
     depth_ptr += row_step;
