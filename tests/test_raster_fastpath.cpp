@@ -8,6 +8,7 @@
 #include <cmath>
 #include <cstdint>
 #include <cstring>
+#include <initializer_list>
 #include <random>
 #include <span>
 #include <utility>
@@ -462,22 +463,58 @@ std::int64_t random_subpixel(std::mt19937& rng, std::int64_t centre, std::int64_
   }
 }
 
+// Triangles given by snapped sub-pixel vertices and the exact coverage they must produce. They
+// are drawn through a 90° square view of z = -1 at size × size, where world x = (s - half) / half
+// lands exactly on sub-pixel s, so every pixel centre can be checked exactly.
+struct ExactCoverage {
+  explicit ExactCoverage(int image_size)
+      : size(image_size),
+        half(128.0 * image_size),
+        expected(static_cast<std::size_t>(image_size) * image_size, 0) {}
+
+  void add(const SnappedTriangle& t) {
+    const auto world = [&](int v) {
+      return glm::vec3(static_cast<float>((static_cast<double>(t.x[v]) - half) / half),
+                       static_cast<float>((half - static_cast<double>(t.y[v])) / half), -1.0f);
+    };
+    soup.add(world(0), world(1), world(2));
+    count_coverage(t, size, expected);
+  }
+
+  // On every SIMD path and each thread count, the fragment counts match pixel for pixel.
+  void check(std::initializer_list<int> thread_counts) const {
+    const Camera cam = origin_camera(0.5, 20.0, 90.0);
+    for (SimdRequest simd : test::available_simd()) {
+      for (int threads : thread_counts) {
+        INFO("simd " << static_cast<int>(simd) << " threads " << threads);
+        const GBuffer g = render(soup.scene, cam, size, size, threads, simd, true);
+        std::size_t mismatches = 0;
+        for (std::size_t i = 0; i < expected.size(); ++i) {
+          mismatches += g.fragments[i] != expected[i];
+        }
+        REQUIRE(mismatches == 0);
+      }
+    }
+  }
+
+  int size;
+  double half;
+  Soup soup;
+  std::vector<std::uint16_t> expected;
+};
+
 }  // namespace
 
 TEST_CASE("the block walk covers exactly the pixel centres of the integer edge functions",
           "[raster][threads]") {
-  // 90° square view of z = -1 at 512×512: world x = (s - 65536) / 65536 lands exactly on
-  // sub-pixel s, so the snapped vertices are known and every pixel centre can be checked exactly.
-  const int size = 512;
-  const double half = 128.0 * size;
+  ExactCoverage coverage(512);
   std::mt19937 rng(11);
-  Soup soup;
-  std::vector<std::uint16_t> expected(static_cast<std::size_t>(size) * size, 0);
+  const auto centre = static_cast<std::int64_t>(coverage.half);
   for (int k = 0; k < 400; ++k) {
     // Sizes from a pixel to beyond the image; slivers from long vertices next to short ones.
     const std::int64_t reach = std::int64_t{256} << (rng() % 10);
-    const std::int64_t cx = random_subpixel(rng, static_cast<std::int64_t>(half), 60000);
-    const std::int64_t cy = random_subpixel(rng, static_cast<std::int64_t>(half), 60000);
+    const std::int64_t cx = random_subpixel(rng, centre, 60000);
+    const std::int64_t cy = random_subpixel(rng, centre, 60000);
     SnappedTriangle t{};
     for (int v = 0; v < 3; ++v) {
       const std::int64_t r = v == 2 && k % 5 == 0 ? 64 : reach;
@@ -487,23 +524,9 @@ TEST_CASE("the block walk covers exactly the pixel centres of the integer edge f
     // Axis-aligned edges through pixel centres put exact zeros on block rows and columns.
     if (k % 3 == 0) t.x[1] = t.x[0];
     if (k % 3 == 1) t.y[2] = t.y[0];
-    auto world = [&](int v) {
-      return glm::vec3(static_cast<float>((static_cast<double>(t.x[v]) - half) / half),
-                       static_cast<float>((half - static_cast<double>(t.y[v])) / half), -1.0f);
-    };
-    soup.add(world(0), world(1), world(2));
-    count_coverage(t, size, expected);
+    coverage.add(t);
   }
-  const Camera cam = origin_camera(0.5, 20.0, 90.0);
-  for (SimdRequest simd : test::available_simd()) {
-    for (int threads : {1, 2, 7}) {
-      INFO("simd " << static_cast<int>(simd) << " threads " << threads);
-      const GBuffer g = render(soup.scene, cam, size, size, threads, simd, true);
-      std::size_t mismatches = 0;
-      for (std::size_t i = 0; i < expected.size(); ++i) mismatches += g.fragments[i] != expected[i];
-      REQUIRE(mismatches == 0);
-    }
-  }
+  coverage.check({1, 2, 7});
 }
 
 TEST_CASE("pieces 8 to 16 pixels wide, drawn as two spans, cover exactly their pixel centres",
@@ -511,11 +534,9 @@ TEST_CASE("pieces 8 to 16 pixels wide, drawn as two spans, cover exactly their p
   // As the block-walk test, with every triangle's snapped x extent in [8, 16) pixels (two spans
   // per row) and many boxes ending in the last 8 columns of a tile, where the right-hand span
   // is moved left to stay in the tile and must not draw or count its neighbour's columns.
-  const int size = 512;
-  const double half = 128.0 * size;
+  ExactCoverage coverage(512);
+  const int size = coverage.size;
   std::mt19937 rng(23);
-  Soup soup;
-  std::vector<std::uint16_t> expected(static_cast<std::size_t>(size) * size, 0);
   int placed = 0;
   while (placed < 600) {
     const std::int64_t width =
@@ -537,24 +558,10 @@ TEST_CASE("pieces 8 to 16 pixels wide, drawn as two spans, cover exactly their p
     t.x[2] = left + static_cast<std::int64_t>(rng() % static_cast<std::uint32_t>(width));
     t.y[2] = rng() % 2 == 0 ? top : top + height;
     if (t.x[1] >= size * 256) continue;
-    auto world = [&](int v) {
-      return glm::vec3(static_cast<float>((static_cast<double>(t.x[v]) - half) / half),
-                       static_cast<float>((half - static_cast<double>(t.y[v])) / half), -1.0f);
-    };
-    soup.add(world(0), world(1), world(2));
-    count_coverage(t, size, expected);
+    coverage.add(t);
     ++placed;
   }
-  const Camera cam = origin_camera(0.5, 20.0, 90.0);
-  for (SimdRequest simd : test::available_simd()) {
-    for (int threads : {1, 2}) {
-      INFO("simd " << static_cast<int>(simd) << " threads " << threads);
-      const GBuffer g = render(soup.scene, cam, size, size, threads, simd, true);
-      std::size_t mismatches = 0;
-      for (std::size_t i = 0; i < expected.size(); ++i) mismatches += g.fragments[i] != expected[i];
-      REQUIRE(mismatches == 0);
-    }
-  }
+  coverage.check({1, 2});
 }
 
 TEST_CASE("transform tasks: thousands of small instances around a large mesh all land in place",
