@@ -252,8 +252,9 @@ TEST_CASE("a depth-only frame skips the attributes and keeps the same depth", "[
 }
 
 TEST_CASE("resolved normals and materials are those of the triangle at each pixel", "[raster]") {
-  // Strips 1 to 5 pixels wide with edges between pixel centres, each a tilted quad of its own
-  // material, some left out: 8-pixel groups mix triangles and background in every pattern.
+  // Strips 1 to 5 pixels wide with edges between pixel centres, each a tilted quad of two
+  // triangles of their own materials, some left out: 8-pixel groups mix triangles and background in
+  // every pattern.
   const int size = 203;  // a partial group at every row end
   std::mt19937 rng(3);
   Soup soup;
@@ -269,9 +270,22 @@ TEST_CASE("resolved normals and materials are those of the triangle at each pixe
       const int x1 = std::min(size, x0 + 1 + static_cast<int>(rng() % 5));
       if (rng() % 4 != 0) {
         const float z = -2.0f - 0.01f * static_cast<float>(rng() % 50);
+        // Tilted (depth affine in x and y), so every normal component is non-zero.
+        const float tilt_x = 0.002f * static_cast<float>(static_cast<int>(rng() % 21) - 10);
+        const float tilt_y = 0.002f * static_cast<float>(static_cast<int>(rng() % 21) - 10);
+        auto corner = [&](int x, int y) {
+          return at(x, y,
+                    z + tilt_x * static_cast<float>(x - x0) + tilt_y * static_cast<float>(y - y0));
+        };
         const int m = static_cast<int>(soup.scene.materials.size());
-        soup.add(at(x0, y0, z), at(x0, y1, z), at(x1, y0, z));
-        soup.add(at(x1, y0, z), at(x0, y1, z), at(x1, y1, z));
+        // Either winding (double-sided), so some normals are turned to face the eye and some not.
+        if (rng() % 2 == 0) {
+          soup.add(corner(x0, y0), corner(x0, y1), corner(x1, y0));
+          soup.add(corner(x1, y0), corner(x0, y1), corner(x1, y1));
+        } else {
+          soup.add(corner(x0, y0), corner(x1, y0), corner(x0, y1));
+          soup.add(corner(x1, y0), corner(x1, y1), corner(x0, y1));
+        }
         for (int y = y0; y < y1; ++y) {
           for (int x = x0; x < x1; ++x) {
             // The two triangles share the diagonal: either material is right there.

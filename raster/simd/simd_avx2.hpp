@@ -326,4 +326,84 @@ inline void store_rows8(float* p, std::size_t /*stride*/, vmask m, vfloat a) {
   store_masked(p, m, a);
 }
 
+// ---- doubles: the kLanes lanes of a vfloat as two halves of 4 (lane i here is lane i there) ----
+// For kernels that need double precision per lane (the face normals); every operation rounds as
+// its scalar twin does (IEEE add, mul, div and sqrt; float <-> double conversions in the MXCSR
+// rounding mode; ordered quiet compares).
+struct vdouble {
+  __m256d lo, hi;
+};
+struct vdmask {
+  __m256d lo, hi;
+};  // all-ones / all-zeros lanes
+inline vdouble splat_d(double a) {
+  const __m256d v = _mm256_set1_pd(a);
+  return {v, v};
+}
+inline vdouble to_double(vfloat a) {
+  return {_mm256_cvtps_pd(_mm256_castps256_ps128(a.v)),
+          _mm256_cvtps_pd(_mm256_extractf128_ps(a.v, 1))};
+}
+inline vfloat to_float(vdouble a) {
+  return {_mm256_insertf128_ps(_mm256_castps128_ps256(_mm256_cvtpd_ps(a.lo)), _mm256_cvtpd_ps(a.hi),
+                               1)};
+}
+inline vdouble operator+(vdouble a, vdouble b) {
+  return {_mm256_add_pd(a.lo, b.lo), _mm256_add_pd(a.hi, b.hi)};
+}
+inline vdouble operator-(vdouble a, vdouble b) {
+  return {_mm256_sub_pd(a.lo, b.lo), _mm256_sub_pd(a.hi, b.hi)};
+}
+inline vdouble operator*(vdouble a, vdouble b) {
+  return {_mm256_mul_pd(a.lo, b.lo), _mm256_mul_pd(a.hi, b.hi)};
+}
+inline vdouble operator/(vdouble a, vdouble b) {
+  return {_mm256_div_pd(a.lo, b.lo), _mm256_div_pd(a.hi, b.hi)};
+}
+inline vdouble operator-(vdouble a) {  // flips the sign bit, as scalar negation does
+  const __m256d sign = _mm256_set1_pd(-0.0);
+  return {_mm256_xor_pd(a.lo, sign), _mm256_xor_pd(a.hi, sign)};
+}
+inline vdouble sqrt(vdouble a) {
+  return {_mm256_sqrt_pd(a.lo), _mm256_sqrt_pd(a.hi)};
+}
+inline vdmask operator>(vdouble a, vdouble b) {
+  return {_mm256_cmp_pd(a.lo, b.lo, _CMP_GT_OQ), _mm256_cmp_pd(a.hi, b.hi, _CMP_GT_OQ)};
+}
+inline vdmask is_finite(vdouble a) {  // |a| < inf, false for NaN
+  const __m256d sign = _mm256_set1_pd(-0.0), inf = _mm256_set1_pd(__builtin_inf());
+  return {_mm256_cmp_pd(_mm256_andnot_pd(sign, a.lo), inf, _CMP_LT_OQ),
+          _mm256_cmp_pd(_mm256_andnot_pd(sign, a.hi), inf, _CMP_LT_OQ)};
+}
+inline vdmask operator&(vdmask a, vdmask b) {
+  return {_mm256_and_pd(a.lo, b.lo), _mm256_and_pd(a.hi, b.hi)};
+}
+inline vdouble select(vdmask m, vdouble a, vdouble b) {
+  return {_mm256_blendv_pd(b.lo, a.lo, m.lo), _mm256_blendv_pd(b.hi, a.hi, m.hi)};
+}
+// Lanes [0, n) as n consecutive 4-float records: p[4i + c] = lane i of (a, b, c, d)[c]. Floats
+// past record n - 1 are not touched. A 4 × 8 transpose: unpacks within 128-bit lanes give
+// r_k = records {k, k + 4}, and 128-bit permutes put them in order.
+inline void store_records4(float* p, vfloat a, vfloat b, vfloat c, vfloat d, int n) {
+  const __m256 ab_lo = _mm256_unpacklo_ps(a.v, b.v), ab_hi = _mm256_unpackhi_ps(a.v, b.v);
+  const __m256 cd_lo = _mm256_unpacklo_ps(c.v, d.v), cd_hi = _mm256_unpackhi_ps(c.v, d.v);
+  const auto pd = [](__m256 x) { return _mm256_castps_pd(x); };
+  const auto ps = [](__m256d x) { return _mm256_castpd_ps(x); };
+  const __m256 r0 = ps(_mm256_unpacklo_pd(pd(ab_lo), pd(cd_lo)));
+  const __m256 r1 = ps(_mm256_unpackhi_pd(pd(ab_lo), pd(cd_lo)));
+  const __m256 r2 = ps(_mm256_unpacklo_pd(pd(ab_hi), pd(cd_hi)));
+  const __m256 r3 = ps(_mm256_unpackhi_pd(pd(ab_hi), pd(cd_hi)));
+  const __m256 out[4] = {_mm256_permute2f128_ps(r0, r1, 0x20), _mm256_permute2f128_ps(r2, r3, 0x20),
+                         _mm256_permute2f128_ps(r0, r1, 0x31),
+                         _mm256_permute2f128_ps(r2, r3, 0x31)};
+  if (n >= kLanes) {
+    for (int k = 0; k < 4; ++k) _mm256_storeu_ps(p + 8 * k, out[k]);
+    return;
+  }
+  for (int k = 0; k < 4; ++k) {  // record 2k, then 2k + 1
+    if (2 * k < n) _mm_storeu_ps(p + 8 * k, _mm256_castps256_ps128(out[k]));
+    if (2 * k + 1 < n) _mm_storeu_ps(p + 8 * k + 4, _mm256_extractf128_ps(out[k], 1));
+  }
+}
+
 }  // namespace softao::simd_avx2

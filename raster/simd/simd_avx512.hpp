@@ -287,4 +287,86 @@ inline void store_rows8(float* p, std::size_t stride, vmask m, vfloat a) {
   merge_rows8(p, stride, m, a);
 }
 
+// ---- doubles: the kLanes lanes of a vfloat as two halves of 8 (lane i here is lane i there) ----
+// For kernels that need double precision per lane (the face normals); every operation rounds as
+// its scalar twin does (IEEE add, mul, div and sqrt; float <-> double conversions in the MXCSR
+// rounding mode; ordered quiet compares).
+struct vdouble {
+  __m512d lo, hi;
+};
+struct vdmask {
+  __mmask8 lo, hi;
+};
+inline vdouble splat_d(double a) {
+  const __m512d v = _mm512_set1_pd(a);
+  return {v, v};
+}
+inline vdouble to_double(vfloat a) {
+  return {_mm512_cvtps_pd(_mm512_castps512_ps256(a.v)),
+          _mm512_cvtps_pd(_mm512_extractf32x8_ps(a.v, 1))};
+}
+inline vfloat to_float(vdouble a) {
+  return {
+      _mm512_insertf32x8(_mm512_castps256_ps512(_mm512_cvtpd_ps(a.lo)), _mm512_cvtpd_ps(a.hi), 1)};
+}
+inline vdouble operator+(vdouble a, vdouble b) {
+  return {_mm512_add_pd(a.lo, b.lo), _mm512_add_pd(a.hi, b.hi)};
+}
+inline vdouble operator-(vdouble a, vdouble b) {
+  return {_mm512_sub_pd(a.lo, b.lo), _mm512_sub_pd(a.hi, b.hi)};
+}
+inline vdouble operator*(vdouble a, vdouble b) {
+  return {_mm512_mul_pd(a.lo, b.lo), _mm512_mul_pd(a.hi, b.hi)};
+}
+inline vdouble operator/(vdouble a, vdouble b) {
+  return {_mm512_div_pd(a.lo, b.lo), _mm512_div_pd(a.hi, b.hi)};
+}
+inline vdouble operator-(vdouble a) {  // flips the sign bit, as scalar negation does
+  const __m512d sign = _mm512_set1_pd(-0.0);
+  return {_mm512_xor_pd(a.lo, sign), _mm512_xor_pd(a.hi, sign)};
+}
+inline vdouble sqrt(vdouble a) {
+  return {_mm512_sqrt_pd(a.lo), _mm512_sqrt_pd(a.hi)};
+}
+inline vdmask operator>(vdouble a, vdouble b) {
+  return {_mm512_cmp_pd_mask(a.lo, b.lo, _CMP_GT_OQ), _mm512_cmp_pd_mask(a.hi, b.hi, _CMP_GT_OQ)};
+}
+inline vdmask is_finite(vdouble a) {  // |a| < inf, false for NaN
+  const __m512d inf = _mm512_set1_pd(__builtin_inf());
+  return {_mm512_cmp_pd_mask(_mm512_abs_pd(a.lo), inf, _CMP_LT_OQ),
+          _mm512_cmp_pd_mask(_mm512_abs_pd(a.hi), inf, _CMP_LT_OQ)};
+}
+inline vdmask operator&(vdmask a, vdmask b) {
+  return {static_cast<__mmask8>(a.lo & b.lo), static_cast<__mmask8>(a.hi & b.hi)};
+}
+inline vdouble select(vdmask m, vdouble a, vdouble b) {
+  return {_mm512_mask_blend_pd(m.lo, b.lo, a.lo), _mm512_mask_blend_pd(m.hi, b.hi, a.hi)};
+}
+// Lanes [0, n) as n consecutive 4-float records: p[4i + c] = lane i of (a, b, c, d)[c]. Floats
+// past record n - 1 are not touched. A 4 × 16 transpose: unpacks within 128-bit lanes give
+// r_k = records {k, k + 4, k + 8, k + 12}, and two rounds of 128-bit shuffles put them in order.
+inline void store_records4(float* p, vfloat a, vfloat b, vfloat c, vfloat d, int n) {
+  const __m512 ab_lo = _mm512_unpacklo_ps(a.v, b.v), ab_hi = _mm512_unpackhi_ps(a.v, b.v);
+  const __m512 cd_lo = _mm512_unpacklo_ps(c.v, d.v), cd_hi = _mm512_unpackhi_ps(c.v, d.v);
+  const auto pd = [](__m512 x) { return _mm512_castps_pd(x); };
+  const auto ps = [](__m512d x) { return _mm512_castpd_ps(x); };
+  const __m512 r0 = ps(_mm512_unpacklo_pd(pd(ab_lo), pd(cd_lo)));
+  const __m512 r1 = ps(_mm512_unpackhi_pd(pd(ab_lo), pd(cd_lo)));
+  const __m512 r2 = ps(_mm512_unpacklo_pd(pd(ab_hi), pd(cd_hi)));
+  const __m512 r3 = ps(_mm512_unpackhi_pd(pd(ab_hi), pd(cd_hi)));
+  const __m512 t0 = _mm512_shuffle_f32x4(r0, r1, 0x44), t1 = _mm512_shuffle_f32x4(r2, r3, 0x44);
+  const __m512 t2 = _mm512_shuffle_f32x4(r0, r1, 0xEE), t3 = _mm512_shuffle_f32x4(r2, r3, 0xEE);
+  const __m512 out[4] = {_mm512_shuffle_f32x4(t0, t1, 0x88), _mm512_shuffle_f32x4(t0, t1, 0xDD),
+                         _mm512_shuffle_f32x4(t2, t3, 0x88), _mm512_shuffle_f32x4(t2, t3, 0xDD)};
+  for (int k = 0; k < 4; ++k) {
+    const int records = n - 4 * k;  // records of out[k] to write
+    if (records <= 0) break;
+    if (records >= 4) {
+      _mm512_storeu_ps(p + 16 * k, out[k]);
+    } else {
+      _mm512_mask_storeu_ps(p + 16 * k, static_cast<__mmask16>((1u << (4 * records)) - 1u), out[k]);
+    }
+  }
+}
+
 }  // namespace softao::simd_avx512

@@ -365,6 +365,88 @@ inline void store_rows8(float* p, std::size_t stride, vmask m, vfloat a) {
   merge_rows8(p, stride, m, a);
 }
 
+// ---- doubles: the lanes of a vfloat in double precision (the face normals) ----
+struct vdouble {
+  double v[8];
+};
+struct vdmask {
+  bool v[8];
+};
+inline vdouble splat_d(double a) {
+  vdouble r;
+  SOFTAO_LANES r.v[i] = a;
+  return r;
+}
+inline vdouble to_double(vfloat a) {
+  vdouble r;
+  SOFTAO_LANES r.v[i] = static_cast<double>(a.v[i]);
+  return r;
+}
+inline vfloat to_float(vdouble a) {
+  vfloat r;
+  SOFTAO_LANES r.v[i] = static_cast<float>(a.v[i]);
+  return r;
+}
+inline vdouble operator+(vdouble a, vdouble b) {
+  vdouble r;
+  SOFTAO_LANES r.v[i] = a.v[i] + b.v[i];
+  return r;
+}
+inline vdouble operator-(vdouble a, vdouble b) {
+  vdouble r;
+  SOFTAO_LANES r.v[i] = a.v[i] - b.v[i];
+  return r;
+}
+inline vdouble operator*(vdouble a, vdouble b) {
+  vdouble r;
+  SOFTAO_LANES r.v[i] = a.v[i] * b.v[i];
+  return r;
+}
+inline vdouble operator/(vdouble a, vdouble b) {
+  vdouble r;
+  SOFTAO_LANES r.v[i] = a.v[i] / b.v[i];
+  return r;
+}
+inline vdouble operator-(vdouble a) {
+  vdouble r;
+  SOFTAO_LANES r.v[i] = -a.v[i];
+  return r;
+}
+inline vdouble sqrt(vdouble a) {
+  vdouble r;
+  SOFTAO_LANES r.v[i] = std::sqrt(a.v[i]);
+  return r;
+}
+inline vdmask operator>(vdouble a, vdouble b) {
+  vdmask r;
+  SOFTAO_LANES r.v[i] = a.v[i] > b.v[i];
+  return r;
+}
+inline vdmask is_finite(vdouble a) {
+  vdmask r;
+  SOFTAO_LANES r.v[i] = std::fabs(a.v[i]) < __builtin_inf();
+  return r;
+}
+inline vdmask operator&(vdmask a, vdmask b) {
+  vdmask r;
+  SOFTAO_LANES r.v[i] = a.v[i] && b.v[i];
+  return r;
+}
+inline vdouble select(vdmask m, vdouble a, vdouble b) {
+  vdouble r;
+  SOFTAO_LANES r.v[i] = m.v[i] ? a.v[i] : b.v[i];
+  return r;
+}
+// Lanes [0, n) as n consecutive 4-float records: p[4i + c] = lane i of (a, b, c, d)[c].
+inline void store_records4(float* p, vfloat a, vfloat b, vfloat c, vfloat d, int n) {
+  for (int i = 0; i < n && i < kLanes; ++i) {
+    p[4 * i] = a.v[i];
+    p[4 * i + 1] = b.v[i];
+    p[4 * i + 2] = c.v[i];
+    p[4 * i + 3] = d.v[i];
+  }
+}
+
 #undef SOFTAO_LANES
 
 }  // namespace softao::simd_scalar

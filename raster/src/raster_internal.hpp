@@ -90,9 +90,10 @@ struct alignas(16) TriangleSetup {  // 16-aligned for the streaming stores of se
 };
 static_assert(sizeof(TriangleSetup) == 96, "two cache lines; a new field would add a third");
 
-// Per-triangle attributes resolved into the G-buffer, indexed like the setups.
-struct TriangleAttributes {
-  float normal[3];  // view space, unit, facing the camera
+// What a binned piece's attribute record is computed from (Kernels::face_attributes): its
+// triangle's vertices in the frame's VertexBuffer (fewer than 2^31 of them) and its material.
+struct FaceSource {
+  std::uint32_t vertex[3];
   std::uint32_t material;
 };
 
@@ -106,7 +107,8 @@ struct alignas(64) Chunk {
   std::vector<TriangleSetup> setups;  // [0, setup_count) are this frame's; never shrunk
   // Per setup, its raster-order key (nearest_first_key of its depth_bound); sized like setups.
   std::vector<std::uint16_t> order_keys;
-  std::vector<TriangleAttributes> attributes;
+  // Per setup, its FaceSource (written only in frames whose SetupFrame::attributes is set).
+  std::vector<FaceSource> faces;
   std::vector<std::uint32_t> bin_start;
   std::vector<std::uint32_t> bin_items;
   // Per tile, the summed pixel area of its pieces' boxes within the tile: the tile's overdraw
@@ -203,6 +205,10 @@ struct Kernels {
   // matrix and writes vertices [out_begin, out_begin + count) of `out`.
   void (*transform)(const float* positions, std::size_t count, const float* matrix,
                     const ScreenMapping& mapping, VertexBuffer& out, std::size_t out_begin);
+  // The attribute records of `count` binned pieces from their sources: 4 floats each (the
+  // FlatAttributes layout), written to records[0, 4 * count).
+  void (*face_attributes)(const VertexBuffer& vertices, const FaceSource* faces, std::size_t count,
+                          float* records);
   // Rasterizes every chunk's bin of tile (tx, ty), in chunk order, in the worker's scratch, then
   // resolves the tile into linear depth and, where the pointers are non-null, normals and
   // material ids, and copies it to the targets' visibility buffer.

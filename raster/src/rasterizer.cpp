@@ -161,6 +161,11 @@ Status Rasterizer::Impl::prepare_instances(const Scene& scene, const Camera& cam
     first_vertex += count;
     first_triangle += mesh.triangle_count();
   }
+  // Setup records vertex indices in 32 bits, and the attribute kernels gather with signed ones.
+  if (first_vertex >= 0x7FFFFFFFu) {
+    return Status::error("scene: " + std::to_string(first_vertex) +
+                         " vertices over all instances; at most 2^31 - 2 are supported");
+  }
   vertices.resize(first_vertex);
   triangle_total = first_triangle;
   return {};
@@ -381,15 +386,8 @@ Status Rasterizer::render(const Scene& scene, const Camera& camera, int width, i
   if (frame.attributes) {
     im.context.pool().parallel_for(chunk_count, [&](std::size_t c, int) {
       const Chunk& chunk = im.chunks[c];
-      float* record = fa.records.data() + FlatAttributes::kRecord * chunk.first_id;
-      for (const TriangleAttributes& a : chunk.attributes) {
-        const auto material = static_cast<std::int32_t>(a.material);
-        record[0] = a.normal[0];
-        record[1] = a.normal[1];
-        record[2] = a.normal[2];
-        std::memcpy(&record[3], &material, sizeof material);
-        record += FlatAttributes::kRecord;
-      }
+      im.kernels.face_attributes(im.vertices, chunk.faces.data(), chunk.setup_count,
+                                 fa.records.data() + FlatAttributes::kRecord * chunk.first_id);
     });
   }
   stats.bin_ms = elapsed_ms(start);

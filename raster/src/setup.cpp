@@ -100,6 +100,7 @@ class ChunkBuilder {
         attributes_(frame.attributes),
         setups_(chunk.setups.data()),
         order_keys_(chunk.order_keys.data()),
+        faces_(chunk.faces.data()),
         bin_area_(chunk.bin_area.data()),
         setup_capacity_(chunk.setups.size()),
         pairs_(chunk.scratch_pairs.data()),
@@ -178,23 +179,6 @@ class ChunkBuilder {
   }
 
   glm::dvec3 view_position(std::size_t i) const { return {x_[i], y_[i], z_[i]}; }
-
-  // Face normal in view space, turned to face the eye (the origin).
-  TriangleAttributes make_attributes(const VertexIds& ids, std::uint32_t material) const {
-    const std::size_t* i = ids.v;
-    const glm::dvec3 p0 = view_position(i[0]);
-    glm::dvec3 n = glm::cross(view_position(i[1]) - p0, view_position(i[2]) - p0);
-    const double length = glm::length(n);
-    n = (length > 0.0 && std::isfinite(length)) ? n / length : glm::dvec3(0, 0, 1);
-    // dot(n, -p0) < 0, i.e. dot(n, p0) > 0: negating every product negates the rounded sum.
-    if (glm::dot(n, p0) > 0.0) n = -n;
-    TriangleAttributes a{};
-    a.normal[0] = static_cast<float>(n.x);
-    a.normal[1] = static_cast<float>(n.y);
-    a.normal[2] = static_cast<float>(n.z);
-    a.material = material;
-    return a;
-  }
 
   // Rare (a vertex behind the near plane or outside the guard band): kept out of the hot loop.
   [[gnu::noinline]] void clipped_triangle(const InstanceState& instance, VertexIds ids) {
@@ -334,7 +318,13 @@ class ChunkBuilder {
     store_streaming(setups_ + local, t);
     order_keys_[local] = nearest_first_key(std::bit_cast<std::uint32_t>(t.depth_bound));
     setup_count_ = local + 1;
-    if (attributes_) chunk_.attributes.push_back(make_attributes(vertex, material));
+    // The attributes are computed after the chunk, in vectors (Kernels::face_attributes).
+    if (attributes_) {
+      faces_[local] = {
+          {static_cast<std::uint32_t>(vertex.v[0]), static_cast<std::uint32_t>(vertex.v[1]),
+           static_cast<std::uint32_t>(vertex.v[2])},
+          material};
+    }
     return true;
   }
 
@@ -401,8 +391,10 @@ class ChunkBuilder {
   [[gnu::noinline]] void grow_setups() {
     chunk_.setups.resize(std::max<std::size_t>(256, 2 * setup_capacity_));
     chunk_.order_keys.resize(chunk_.setups.size());
+    chunk_.faces.resize(chunk_.setups.size());
     setups_ = chunk_.setups.data();
     order_keys_ = chunk_.order_keys.data();
+    faces_ = chunk_.faces.data();
     setup_capacity_ = chunk_.setups.size();
   }
 
@@ -435,6 +427,7 @@ class ChunkBuilder {
   // The chunk's setups: [0, setup_count_) written, setup_capacity_ = setups.size().
   TriangleSetup* setups_;
   std::uint16_t* order_keys_;  // sized like setups
+  FaceSource* faces_;          // sized like setups
   std::uint32_t* bin_area_;    // per tile, cleared before the chunk is set up
   std::size_t setup_capacity_;
   std::size_t setup_count_ = 0;
@@ -452,7 +445,7 @@ void setup_and_bin_chunk(const SetupFrame& frame, std::size_t first, std::size_t
   chunk.bad_mesh = nullptr;
   const std::size_t tiles = static_cast<std::size_t>(frame.tiles_x) * frame.tiles_y;
   chunk.bin_area.assign(tiles, 0);
-  chunk.attributes.clear();  // setups and scratch_pairs keep their size: see ChunkBuilder
+  // setups, order_keys, faces and scratch_pairs keep their size: see ChunkBuilder.
 
   const std::vector<InstanceRange>& instances = *frame.instances;
   // The instance holding triangle `first`: the last one starting at or before it.

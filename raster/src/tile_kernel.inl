@@ -63,6 +63,52 @@ inline void transform_vertices(const float* positions, std::size_t count, const 
   }
 }
 
+// Face attribute records of `count` pieces: per piece its triangle's view-space face normal,
+// unit and turned to face the eye (the origin), then its material id's bits, as the 4 floats the
+// resolve fetches by id. In double from the float view-space vertices, with the scalar path's
+// operations in its order (glm's cross, dot and length), so all paths write the same bits. A
+// degenerate or overflowing cross product gives (0, 0, 1).
+inline void face_attributes(const VertexBuffer& vertices, const FaceSource* faces,
+                            std::size_t count, float* records) {
+  static_assert(sizeof(FaceSource) == 4 * sizeof(std::int32_t));
+  const vint lane4 = iota_i() * splat_i(4);
+  const float* const x = vertices.x.data();
+  const float* const y = vertices.y.data();
+  const float* const z = vertices.z.data();
+  const vdouble zero = splat_d(0.0), one = splat_d(1.0);
+  for (std::size_t i = 0; i < count; i += kLanes) {
+    const int n =
+        static_cast<int>(count - i < static_cast<std::size_t>(kLanes) ? count - i : kLanes);
+    const vmask active = mask_first(n);
+    const auto* face = reinterpret_cast<const std::int32_t*>(faces + i);
+    const vint v0 = gather_i(face, lane4, active), v1 = gather_i(face + 1, lane4, active);
+    const vint v2 = gather_i(face + 2, lane4, active);
+    const vint material = gather_i(face + 3, lane4, active);
+    const vdouble p0x = to_double(gather(x, v0, active));
+    const vdouble p0y = to_double(gather(y, v0, active));
+    const vdouble p0z = to_double(gather(z, v0, active));
+    const vdouble ax = to_double(gather(x, v1, active)) - p0x;
+    const vdouble ay = to_double(gather(y, v1, active)) - p0y;
+    const vdouble az = to_double(gather(z, v1, active)) - p0z;
+    const vdouble bx = to_double(gather(x, v2, active)) - p0x;
+    const vdouble by = to_double(gather(y, v2, active)) - p0y;
+    const vdouble bz = to_double(gather(z, v2, active)) - p0z;
+    vdouble nx = ay * bz - by * az, ny = az * bx - bz * ax, nz = ax * by - bx * ay;
+    const vdouble length = sqrt(nx * nx + ny * ny + nz * nz);
+    const vdmask usable = (length > zero) & is_finite(length);
+    nx = select(usable, nx / length, zero);
+    ny = select(usable, ny / length, zero);
+    nz = select(usable, nz / length, one);
+    // Facing away: dot(n, -p0) < 0, i.e. dot(n, p0) > 0 (negating every product negates the sum).
+    const vdmask away = (nx * p0x + ny * p0y + nz * p0z) > zero;
+    nx = select(away, -nx, nx);
+    ny = select(away, -ny, ny);
+    nz = select(away, -nz, nz);
+    store_records4(records + FlatAttributes::kRecord * i, to_float(nx), to_float(ny), to_float(nz),
+                   bitcast_f(material), n);
+  }
+}
+
 inline std::int64_t floor_div_subpixel(std::int64_t value) {
   return value >> kSubpixelBits;
 }

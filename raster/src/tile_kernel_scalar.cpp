@@ -14,8 +14,9 @@ using namespace softao::simd_scalar;
 }  // namespace scalar
 
 const Kernels& scalar_kernels() {
-  static const Kernels kernels{&scalar::transform_vertices, &scalar::raster_tile<false>,
-                               &scalar::raster_tile<true>, &scalar::resolve_reduced_row};
+  static const Kernels kernels{&scalar::transform_vertices, &scalar::face_attributes,
+                               &scalar::raster_tile<false>, &scalar::raster_tile<true>,
+                               &scalar::resolve_reduced_row};
   return kernels;
 }
 
