@@ -102,6 +102,7 @@ class ChunkBuilder {
         order_keys_(chunk.order_keys.data()),
         faces_(chunk.faces.data()),
         bin_area_(chunk.bin_area.data()),
+        bin_count_(chunk.bin_start.data() + 1),
         setup_capacity_(chunk.setups.size()),
         pairs_(chunk.scratch_pairs.data()),
         pair_capacity_(chunk.scratch_pairs.size()) {}
@@ -298,6 +299,7 @@ class ChunkBuilder {
       const int tile = ty0 * tiles_x_ + tx0;
       pairs_[pair_count_++] = (static_cast<std::uint32_t>(tile) << 16) | id;
       bin_area_[tile] += tile_share;
+      ++bin_count_[tile];
     } else {
       reserve_pairs(static_cast<std::size_t>(tx1 - tx0 + 1) *
                     static_cast<std::size_t>(ty1 - ty0 + 1));
@@ -308,6 +310,7 @@ class ChunkBuilder {
           if (test_tiles && !overlaps_tile(t, tx * kTileSize, ty * kTileSize)) continue;
           *out++ = (static_cast<std::uint32_t>(ty * tiles_x_ + tx) << 16) | id;
           bin_area_[ty * tiles_x_ + tx] += tile_share;
+          ++bin_count_[ty * tiles_x_ + tx];
         }
       }
       const std::size_t binned = static_cast<std::size_t>(out - (pairs_ + pair_count_));
@@ -429,6 +432,8 @@ class ChunkBuilder {
   std::uint16_t* order_keys_;  // sized like setups
   FaceSource* faces_;          // sized like setups
   std::uint32_t* bin_area_;    // per tile, cleared before the chunk is set up
+  // Per tile, its pairs (bin_start[t + 1], cleared before the chunk; prefix-summed after it).
+  std::uint32_t* bin_count_;
   std::size_t setup_capacity_;
   std::size_t setup_count_ = 0;
   // The chunk's scratch pairs: [0, pair_count_) written, pair_capacity_ = scratch_pairs.size().
@@ -445,6 +450,7 @@ void setup_and_bin_chunk(const SetupFrame& frame, std::size_t first, std::size_t
   chunk.bad_mesh = nullptr;
   const std::size_t tiles = static_cast<std::size_t>(frame.tiles_x) * frame.tiles_y;
   chunk.bin_area.assign(tiles, 0);
+  chunk.bin_start.assign(tiles + 1, 0);
   // setups, order_keys, faces and scratch_pairs keep their size: see ChunkBuilder.
 
   const std::vector<InstanceRange>& instances = *frame.instances;
@@ -467,8 +473,7 @@ void setup_and_bin_chunk(const SetupFrame& frame, std::size_t first, std::size_t
   const std::uint32_t* pairs = chunk.scratch_pairs.data();
 
   // Counting sort of (tile, local) pairs by tile; stable, so each bin keeps submission order.
-  chunk.bin_start.assign(tiles + 1, 0);
-  for (std::size_t p = 0; p < pair_count; ++p) ++chunk.bin_start[(pairs[p] >> 16) + 1];
+  // bin_start[t + 1] holds tile t's count (ChunkBuilder::emit).
   // The box of the tiles holding pieces, from the counts (cheaper than tracking it per piece).
   chunk.tile_x0 = frame.tiles_x;
   chunk.tile_x1 = -1;
