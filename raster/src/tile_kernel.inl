@@ -65,9 +65,9 @@ inline void transform_vertices(const float* positions, std::size_t count, const 
 
 // Face attribute records of `count` pieces: per piece its triangle's view-space face normal,
 // unit and turned to face the eye (the origin), then its material id's bits, as the 4 floats the
-// resolve fetches by id. In double from the float view-space vertices, with the scalar path's
-// operations in its order (glm's cross, dot and length), so all paths write the same bits. A
-// degenerate or overflowing cross product gives (0, 0, 1).
+// resolve fetches by id. In double from the float view-space vertices, in glm's operation order
+// for cross, dot and length (as the tests' reference computes it) and with only lane-exact
+// operations, so all paths write the same bits. A degenerate cross product gives (0, 0, 1).
 inline void face_attributes(const VertexBuffer& vertices, const FaceSource* faces,
                             std::size_t count, float* records) {
   static_assert(sizeof(FaceSource) == 4 * sizeof(std::int32_t));
