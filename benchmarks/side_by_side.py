@@ -11,7 +11,9 @@ for (the peer has no shading pass), so both frames are raster + AO + blur; --sha
       --peer build-llvmpipe/llvmpipe_hbao --rounds 3 [--config NAME=FLAGS ...]
 
 Without --config it runs the peer and softao at the contract's defaults (AVX2, full
-resolution), with AVX-512, and with AVX-512 at half and quarter AO resolution.
+resolution), with AVX-512, and with AVX-512 at half and quarter AO resolution. --baseline
+BINARY runs every softao config with a second build too, alternated in the same rounds, so a
+change is judged against its predecessor under the same machine conditions.
 """
 import argparse
 import json
@@ -59,6 +61,8 @@ def main():
     parser.add_argument("--shade", action="store_true", help="softao also shades (-o)")
     parser.add_argument("--config", action="append", default=[],
                         help="NAME=FLAGS for softao, replacing the default set")
+    parser.add_argument("--baseline", help="a second softao binary (say, the last commit's), "
+                        "run with every softao config in the same rounds")
     args = parser.parse_args()
 
     base = f"{args.view} {COMMON} --repeat {args.repeat}"
@@ -68,6 +72,8 @@ def main():
     softao_configs = [tuple(c.split("=", 1)) for c in args.config] or SOFTAO_CONFIGS
     for name, flags in softao_configs:
         configs.append((name, args.softao, f"{base} {flags}"))
+        if args.baseline:
+            configs.append((f"{name} (baseline)", args.baseline, f"{base} {flags}"))
 
     env = dict(os.environ, LP_NUM_THREADS="2")
     samples = {name: {stage: [] for stage in STAGES} for name, _, _ in configs}
