@@ -3,6 +3,8 @@
 // thread and on all of them (via the softao pool).
 #include <immintrin.h>
 
+#include <chrono>
+
 #include "bench_common.hpp"
 
 namespace {
@@ -164,5 +166,22 @@ static void BM_MemoryBandwidth(benchmark::State& state) {
                                               benchmark::Counter::kIsIterationInvariantRate);
 }
 BENCHMARK(BM_MemoryBandwidth)->Arg(1)->Arg(2)->Unit(benchmark::kMillisecond)->UseRealTime();
+
+// One parallel_for of 4 tasks of ~20 us each, after a 5 us serial gap: the shape of a frame's
+// stages. Its time above 45 us (two threads) is the pool's dispatch cost: waking a worker that
+// sleeps, and waking the caller when the worker finishes last.
+static void BM_PoolDispatch(benchmark::State& state) {
+  softao::Context& ctx = bench::context(static_cast<int>(state.range(0)), softao::cpu_has_avx2());
+  const auto busy = [](std::chrono::microseconds duration) {
+    const auto start = std::chrono::steady_clock::now();
+    while (std::chrono::steady_clock::now() - start < duration) {
+    }
+  };
+  for (auto _ : state) {
+    busy(std::chrono::microseconds(5));
+    ctx.pool().parallel_for(4, [&](std::size_t, int) { busy(std::chrono::microseconds(20)); });
+  }
+}
+BENCHMARK(BM_PoolDispatch)->Arg(2)->Unit(benchmark::kMicrosecond)->UseRealTime();
 
 BENCHMARK_MAIN();

@@ -6,7 +6,12 @@
 // the work split never depends on the thread count. Every worker — the caller included, for the
 // duration of the call — runs with FTZ/DAZ set, so denormals cannot slow a kernel down nor change
 // a result between threads; the caller's floating-point mode is restored afterwards.
+//
+// Between jobs a worker spins for kSpinMicroseconds before it sleeps, and the caller spins as
+// long for the workers to finish: a frame's stages are dispatched microseconds apart, and
+// waking a sleeping thread cost ~40 us per parallel_for on the 2-core VMs (benchmarks/NOTES.md).
 #pragma once
+#include <atomic>
 #include <condition_variable>
 #include <cstddef>
 #include <functional>
@@ -41,8 +46,9 @@ class ThreadPool {
   const std::function<void(std::size_t, int)>* job_ = nullptr;
   std::size_t job_count_ = 0;
   std::size_t next_index_ = 0;  // guarded by an atomic_ref in run_indices
-  unsigned generation_ = 0;
-  int busy_workers_ = 0;
+  // Written under mutex_, and read by the workers' and the caller's spins without it.
+  std::atomic<unsigned> generation_{0};
+  std::atomic<int> busy_workers_{0};
   bool stopping_ = false;
 };
 
