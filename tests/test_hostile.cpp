@@ -886,6 +886,12 @@ TEST_CASE("hand-built scenes with broken references get an error naming the culp
   Scene bad_material = triangles_scene(p);
   bad_material.meshes[0].material = 2;
   fails_with(bad_material, "material 2 out of range");
+  // 2^15 instances of a mesh of 2^16 vertices: 2^31 vertices to transform (60 GB of vertex
+  // planes), refused before any is allocated; setup indexes them in 32 bits.
+  Scene too_many_vertices = triangles_scene(p);
+  too_many_vertices.meshes[0].positions.resize(std::size_t{1} << 16, glm::vec3(0, 0, -3));
+  too_many_vertices.instances.resize(std::size_t{1} << 15, too_many_vertices.instances[0]);
+  fails_with(too_many_vertices, "2147483648 vertices over all instances");
   // The same renderer still draws a good scene afterwards.
   softao::FrameResult result;
   softao::FrameTimings timings;
