@@ -109,7 +109,8 @@ glm::vec3 face_normal(const glm::vec3* c) {
   const glm::dvec3 p0(c[0]), p1(c[1]), p2(c[2]);
   glm::dvec3 n = glm::cross(p1 - p0, p2 - p0);
   const double length = glm::length(n);
-  n = (length > 0.0 && std::isfinite(length)) ? n / length : glm::dvec3(0, 0, 1);
+  // As the rasterizer's attribute kernel: one division, three products.
+  n = (length > 0.0 && std::isfinite(length)) ? n * (1.0 / length) : glm::dvec3(0, 0, 1);
   if (glm::dot(n, -p0) < 0.0) n = -n;
   return glm::vec3(n);
 }

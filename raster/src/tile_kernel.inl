@@ -66,8 +66,9 @@ inline void transform_vertices(const float* positions, std::size_t count, const 
 // Face attribute records of `count` pieces: per piece its triangle's view-space face normal,
 // unit and turned to face the eye (the origin), then its material id's bits, as the 4 floats the
 // resolve fetches by id. In double from the float view-space vertices, in glm's operation order
-// for cross, dot and length (as the tests' reference computes it) and with only lane-exact
-// operations, so all paths write the same bits. A degenerate cross product gives (0, 0, 1).
+// for cross, dot and length, scaled by 1 / length (as the tests' reference computes it), with
+// only lane-exact operations, so all paths write the same bits. A degenerate cross product gives
+// (0, 0, 1).
 inline void face_attributes(const VertexBuffer& vertices, const FaceSource* faces,
                             std::size_t count, float* records) {
   static_assert(sizeof(FaceSource) == 4 * sizeof(std::int32_t));
@@ -96,9 +97,13 @@ inline void face_attributes(const VertexBuffer& vertices, const FaceSource* face
     vdouble nx = ay * bz - by * az, ny = az * bx - bz * ax, nz = ax * by - bx * ay;
     const vdouble length = sqrt(nx * nx + ny * ny + nz * nz);
     const vdmask usable = (length > zero) & is_finite(length);
-    nx = select(usable, nx / length, zero);
-    ny = select(usable, ny / length, zero);
-    nz = select(usable, nz / length, one);
+    // One division and three products, not three divisions: the divider is this loop's
+    // bottleneck (a 16-lane double division costs ~20 cycles), and the two differ by at most an
+    // ulp of double, far below the float the record keeps.
+    const vdouble inverse = one / length;
+    nx = select(usable, nx * inverse, zero);
+    ny = select(usable, ny * inverse, zero);
+    nz = select(usable, nz * inverse, one);
     // Facing away: dot(n, -p0) < 0, i.e. dot(n, p0) > 0 (negating every product negates the sum).
     const vdmask away = (nx * p0x + ny * p0y + nz * p0z) > zero;
     nx = select(away, -nx, nx);
