@@ -7,9 +7,10 @@
 // duration of the call — runs with FTZ/DAZ set, so denormals cannot slow a kernel down nor change
 // a result between threads; the caller's floating-point mode is restored afterwards.
 //
-// Between jobs a worker spins for kSpinMicroseconds before it sleeps, and the caller spins as
-// long for the workers to finish: a frame's stages are dispatched microseconds apart, and
-// waking a sleeping thread cost ~40 us per parallel_for on the 2-core VMs (benchmarks/NOTES.md).
+// Between jobs a worker spins for up to 100 us (kSpin, thread_pool.cpp) before it sleeps, and the
+// caller spins as long for the workers to finish: a frame's stages are dispatched microseconds
+// apart, and waking a sleeping thread cost ~40 us per parallel_for on the 2-core VMs
+// (benchmarks/NOTES.md).
 #pragma once
 #include <atomic>
 #include <condition_variable>
@@ -46,7 +47,8 @@ class ThreadPool {
   const std::function<void(std::size_t, int)>* job_ = nullptr;
   std::size_t job_count_ = 0;
   std::size_t next_index_ = 0;  // guarded by an atomic_ref in run_indices
-  // Written under mutex_, and read by the workers' and the caller's spins without it.
+  // generation_ is advanced under mutex_, busy_workers_ is counted down by the workers without
+  // it; the workers' and the caller's spins read both without it.
   std::atomic<unsigned> generation_{0};
   std::atomic<int> busy_workers_{0};
   bool stopping_ = false;
