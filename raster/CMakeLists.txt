@@ -17,6 +17,7 @@ add_library(softao_raster
   src/builtin_scenes.cpp
   src/camera.cpp
   src/gbuffer.cpp
+  src/normal_code.cpp
   src/image_io.cpp
   src/rasterizer.cpp
   src/setup.cpp

@@ -75,9 +75,7 @@ Scene ray_cast(const Projection& p, const std::vector<Surface>& surfaces, double
   g.height = p.height;
   const std::size_t n = g.pixel_count();
   g.depth.assign(n, 0.0f);
-  g.normal_x.assign(n, 0.0f);
-  g.normal_y.assign(n, 0.0f);
-  g.normal_z.assign(n, 0.0f);
+  g.normal.assign(n, kNoNormal);
   scene.feature_distance.assign(n, -1.0);
   for (int y = 0; y < p.height; ++y) {
     for (int x = 0; x < p.width; ++x) {
@@ -92,9 +90,7 @@ Scene ray_cast(const Projection& p, const std::vector<Surface>& surfaces, double
       if (glm::dot(normal, dir) > 0.0) normal = -normal;  // face the eye
       const std::size_t i = static_cast<std::size_t>(y) * p.width + x;
       g.depth[i] = static_cast<float>(best->t);
-      g.normal_x[i] = static_cast<float>(normal.x);
-      g.normal_y[i] = static_cast<float>(normal.y);
-      g.normal_z[i] = static_cast<float>(normal.z);
+      g.normal[i] = encode_normal(glm::vec3(normal));
       scene.feature_distance[i] = best->crease_distance;
     }
   }
@@ -105,7 +101,7 @@ Scene ray_cast(const Projection& p, const std::vector<Surface>& surfaces, double
 double incidence_degrees(const Projection& p, const GBuffer& g, int x, int y) {
   const glm::dvec3 to_eye = -glm::normalize(pixel_ray(p, x, y));
   const std::size_t i = static_cast<std::size_t>(y) * p.width + x;
-  const glm::dvec3 n(g.normal_x[i], g.normal_y[i], g.normal_z[i]);
+  const glm::dvec3 n(decode_normal(g.normal[i]));
   return std::acos(std::clamp(glm::dot(n, to_eye), -1.0, 1.0)) * 180.0 / kPi;
 }
 
@@ -411,11 +407,11 @@ Scene broken_scene(const Projection& p) {
   const float inf = std::numeric_limits<float>::infinity();
   const float specials[] = {nan, inf, -inf, -1.0f, 1e-30f, 1e30f, 0.0f};
   for (std::size_t i = 0; i < depth.size(); i += 7) depth[i] = specials[(i / 7) % 7];
-  // and a few broken normals
-  for (std::size_t i = 3; i < depth.size(); i += 29) scene.gbuffer.normal_x[i] = nan;
-  for (std::size_t i = 5; i < depth.size(); i += 31) {
-    scene.gbuffer.normal_x[i] = scene.gbuffer.normal_y[i] = scene.gbuffer.normal_z[i] = 0.0f;
-  }
+  // and a few broken normal codes: background ones under foreground depth, and codes the
+  // encoder never makes (a component of -32768, slightly outside the octahedron)
+  for (std::size_t i = 3; i < depth.size(); i += 29) scene.gbuffer.normal[i] = kNoNormal;
+  for (std::size_t i = 5; i < depth.size(); i += 31) scene.gbuffer.normal[i] = 0x00008000u;
+  for (std::size_t i = 6; i < depth.size(); i += 37) scene.gbuffer.normal[i] = 0x80007FFFu;
   return scene;
 }
 
@@ -506,7 +502,7 @@ TEST_CASE("AO passes reject bad settings and inputs with a message", "[ao]") {
   s.samples = 0;
   CHECK(fails(compute_ssao(*context, scene.gbuffer, p, s, ao), "samples"));
   GBuffer no_normals = scene.gbuffer;
-  no_normals.normal_x.clear();
+  no_normals.normal.clear();
   CHECK(fails(compute_hbao(*context, no_normals, p, {}, ao), "normals"));
   CHECK(fails(compute_ssao(*context, no_normals, p, {}, ao), "normals"));
   CHECK(compute_unsharp(*context, no_normals, p, {}, ao).ok());  // depth only
@@ -526,9 +522,7 @@ TEST_CASE("AO passes: scalar, AVX2 and AVX-512 agree, thread counts are bit-iden
   for (std::size_t i = 0; i < scene.gbuffer.pixel_count(); ++i) {
     if (i % 203 < 60 && plate.gbuffer.depth[i] > 0.0f && plate.gbuffer.depth[i] < 2.5f) {
       scene.gbuffer.depth[i] = plate.gbuffer.depth[i];
-      scene.gbuffer.normal_x[i] = plate.gbuffer.normal_x[i];
-      scene.gbuffer.normal_y[i] = plate.gbuffer.normal_y[i];
-      scene.gbuffer.normal_z[i] = plate.gbuffer.normal_z[i];
+      scene.gbuffer.normal[i] = plate.gbuffer.normal[i];
     }
   }
   HbaoSettings h;

@@ -138,9 +138,7 @@ GBuffer broken_gbuffer(int width, int height) {
   g.height = height;
   const std::size_t n = g.pixel_count();
   g.depth.assign(n, 4.0f);
-  g.normal_x.assign(n, 0.0f);
-  g.normal_y.assign(n, 0.0f);
-  g.normal_z.assign(n, 1.0f);
+  g.normal.assign(n, encode_normal({0.0f, 0.0f, 1.0f}));
   const float nan = std::numeric_limits<float>::quiet_NaN();
   const float inf = std::numeric_limits<float>::infinity();
   const float specials[] = {nan, inf, -inf, -1.0f, 0.0f, 1e-38f, 1e-30f};
@@ -148,8 +146,8 @@ GBuffer broken_gbuffer(int width, int height) {
     const int x = static_cast<int>(i % static_cast<std::size_t>(width));
     if (x % 5 == 1) g.depth[i] = 2.0f + 0.01f * static_cast<float>(x);  // nearer strip
     if (i % 7 == 3) g.depth[i] = specials[(i / 7) % std::size(specials)];
-    if (i % 11 == 5) g.normal_x[i] = g.normal_y[i] = g.normal_z[i] = 0.0f;
-    if (i % 13 == 6) g.normal_x[i] = nan;
+    if (i % 11 == 5) g.normal[i] = kNoNormal;
+    if (i % 13 == 6) g.normal[i] = 0x80000000u;  // never encoded: u = 0, v = -32768
   }
   return g;
 }
@@ -230,26 +228,23 @@ TEST_CASE("the representative pixel is the block's nearest; background only when
   const float nan = std::numeric_limits<float>::quiet_NaN();
   const float inf = std::numeric_limits<float>::infinity();
   g.depth = {3.0f, 2.0f, 0.0f, nan, 0.0f, 2.0f, 4.0f, -1.0f, 5.0f, inf};
-  g.normal_x = {0.1f, 0.2f, 0.0f, 0.0f, 0.0f, 0.3f, 0.4f, 0.0f, 0.5f, 0.6f};
-  g.normal_y.assign(10, 0.0f);
-  g.normal_z.assign(10, 1.0f);
+  g.normal = {1, 2, 3, 4, 5, 6, 7, 8, 9, 10};  // codes are copied, never decoded
   GBuffer r;
   REQUIRE(downsample_gbuffer(*context, g, 2, true, r).ok());
   REQUIRE(r.width == 3);
   REQUIRE(r.height == 1);
   CHECK(r.depth[0] == 2.0f);
-  CHECK(r.normal_x[0] == 0.2f);
+  CHECK(r.normal[0] == 2);
   CHECK(r.depth[1] == 0.0f);
-  CHECK(r.normal_x[1] == 0.0f);
-  CHECK(r.normal_z[1] == 0.0f);
+  CHECK(r.normal[1] == kNoNormal);
   CHECK(r.depth[2] == 5.0f);
-  CHECK(r.normal_x[2] == 0.5f);
+  CHECK(r.normal[2] == 9);
   // Without normals only depth is produced.
   REQUIRE(downsample_gbuffer(*context, g, 4, false, r).ok());
   CHECK(r.width == 2);
   CHECK(r.depth[0] == 2.0f);
   CHECK(r.depth[1] == 5.0f);  // 5 wide at factor 4: blocks x 0-1 and x 2-4
-  CHECK(r.normal_x.empty());
+  CHECK(r.normal.empty());
   // Bad factors are refused with a message.
   CHECK_FALSE(downsample_gbuffer(*context, g, 0, true, r).ok());
   CHECK_FALSE(downsample_gbuffer(*context, g, 9, true, r).ok());
@@ -262,9 +257,7 @@ GBuffer brute_force_downsample(const GBuffer& full, int factor) {
   r.height = reduced_extent(full.height, factor);
   const std::size_t n = r.pixel_count();
   r.depth.assign(n, 0.0f);
-  r.normal_x.assign(n, 0.0f);
-  r.normal_y.assign(n, 0.0f);
-  r.normal_z.assign(n, 0.0f);
+  r.normal.assign(n, kNoNormal);
   for (int y = 0; y < r.height; ++y) {
     for (int x = 0; x < r.width; ++x) {
       const std::size_t o = static_cast<std::size_t>(y) * r.width + x;
@@ -278,9 +271,7 @@ GBuffer brute_force_downsample(const GBuffer& full, int factor) {
           if (std::isfinite(z) && z > 0.0f && z < nearest) {
             nearest = z;
             r.depth[o] = z;
-            r.normal_x[o] = full.normal_x[i];
-            r.normal_y[o] = full.normal_y[i];
-            r.normal_z[o] = full.normal_z[i];
+            r.normal[o] = full.normal[i];
           }
         }
       }
@@ -289,14 +280,12 @@ GBuffer brute_force_downsample(const GBuffer& full, int factor) {
   return r;
 }
 
-// The same reduced G-buffer, bit for bit: size, depth and the three normal planes.
+// The same reduced G-buffer, bit for bit: size, depth and the normal codes.
 void check_same_reduced(const GBuffer& got, const GBuffer& expected) {
   REQUIRE(got.width == expected.width);
   REQUIRE(got.height == expected.height);
   CHECK(same_bits(got.depth, expected.depth));
-  CHECK(same_bits(got.normal_x, expected.normal_x));
-  CHECK(same_bits(got.normal_y, expected.normal_y));
-  CHECK(same_bits(got.normal_z, expected.normal_z));
+  CHECK(got.normal == expected.normal);
 }
 
 TEST_CASE("the downsample kernel: every SIMD path and thread count picks the brute-force pixel",
@@ -315,8 +304,7 @@ TEST_CASE("the downsample kernel: every SIMD path and thread count picks the bru
       state = state * 1664525u + 1013904223u;
       const std::uint32_t r = state >> 8;
       g.depth[i] = (r % 9 == 0) ? specials[r % 5] : 1.0f + static_cast<float>(r % 4);
-      g.normal_x[i] = static_cast<float>(i % 97) / 97.0f;
-      g.normal_y[i] = static_cast<float>(i % 89) / 89.0f;
+      g.normal[i] = static_cast<std::uint32_t>(i % 97) | static_cast<std::uint32_t>(i % 89) << 16;
     }
     for (int factor : {2, 4, 3}) {
       INFO("size " << w << "x" << h << " factor " << factor);
@@ -330,7 +318,7 @@ TEST_CASE("the downsample kernel: every SIMD path and thread count picks the bru
           GBuffer depth_only;
           REQUIRE(downsample_gbuffer(*context, g, factor, false, depth_only).ok());
           CHECK(same_bits(depth_only.depth, expected.depth));
-          CHECK(depth_only.normal_x.empty());
+          CHECK(depth_only.normal.empty());
         }
       }
     }
@@ -369,7 +357,7 @@ TEST_CASE("the rasterizer's reduced resolve equals downsampling its full G-buffe
           check_same_reduced(reduced, expected);
           REQUIRE(rasterizer.resolve_reduced(factor, false, reduced).ok());
           CHECK(same_bits(reduced.depth, expected.depth));
-          CHECK(reduced.normal_x.empty());
+          CHECK(reduced.normal.empty());
         }
         CHECK_FALSE(rasterizer.resolve_reduced(0, true, reduced).ok());
         CHECK_FALSE(rasterizer.resolve_reduced(9, true, reduced).ok());
@@ -391,7 +379,7 @@ TEST_CASE("the rasterizer's reduced resolve equals downsampling its full G-buffe
                 rasterizer.render(scene, camera, w, h, with_reduced, frame, stats, &frame_reduced)
                     .ok());
             CHECK(same_bits(frame.depth, full.depth));
-            CHECK(frame.normal_x.empty() != full_normals);
+            CHECK(frame.normal.empty() != full_normals);
             check_same_reduced(frame_reduced, expected);
           }
         }

@@ -240,9 +240,7 @@ FloatingValley floating_valley(int width, int height) {
   g.height = height;
   const std::size_t n = g.pixel_count();
   g.depth.assign(n, 0.0f);
-  g.normal_x.assign(n, 0.0f);
-  g.normal_y.assign(n, 0.0f);
-  g.normal_z.assign(n, 0.0f);
+  g.normal.assign(n, kNoNormal);
   scene.on_wall.assign(n, false);
   const double s = std::sqrt(0.5);
   const glm::dvec3 crease(0.0, 0.0, -5.0);
@@ -267,9 +265,7 @@ FloatingValley floating_valley(int width, int height) {
       }
       const std::size_t i = at(g, x, y);
       g.depth[i] = static_cast<float>(best);
-      g.normal_x[i] = static_cast<float>(normal.x);
-      g.normal_y[i] = static_cast<float>(normal.y);
-      g.normal_z[i] = static_cast<float>(normal.z);
+      g.normal[i] = encode_normal(glm::vec3(normal));
       scene.on_wall[i] = wall;
     }
   }

@@ -450,7 +450,7 @@ void check_frame_sane(const Frame& frame) {
     const float z = g.depth[i];
     if (!std::isfinite(z) || z < 0.0f) ++bad_depth;
     if (!(ao[i] >= 0.0f && ao[i] <= 1.0f) || (z == 0.0f && ao[i] != 1.0f)) ++bad_ao;
-    const glm::dvec3 n(g.normal_x[i], g.normal_y[i], g.normal_z[i]);
+    const glm::dvec3 n(softao::decode_normal(g.normal[i]));
     const double length = glm::length(n);
     if (z > 0.0f ? !(std::abs(length - 1.0) < 1e-3) : length != 0.0) ++bad_normal;
   }

@@ -480,8 +480,7 @@ TEST_CASE("bit-identical buffers for 1, 2 and 7 threads and for scalar vs AVX2 a
             0);
     REQUIRE(g.material == reference.material);
     REQUIRE(g.fragments == reference.fragments);
-    REQUIRE(g.normal_x == reference.normal_x);
-    REQUIRE(g.normal_z == reference.normal_z);
+    REQUIRE(g.normal == reference.normal);
   }
 }
 
@@ -501,7 +500,7 @@ TEST_CASE("non-finite vertices are dropped and counted; back faces culled per ma
   REQUIRE(stats.triangles_culled == 1);
   REQUIRE(std::abs(g.depth[16 * 32 + 16] - 3.0f) < 1e-5f);
   // The normal faces the camera.
-  REQUIRE(g.normal_z[16 * 32 + 16] > 0.99f);
+  REQUIRE(decode_normal(g.normal[16 * 32 + 16]).z > 0.99f);
 }
 
 namespace {
@@ -595,9 +594,72 @@ TEST_CASE(
               0);
       REQUIRE(g.material == reference.material);
       REQUIRE(g.fragments == reference.fragments);
-      REQUIRE(g.normal_x == reference.normal_x);
-      REQUIRE(g.normal_y == reference.normal_y);
-      REQUIRE(g.normal_z == reference.normal_z);
+      REQUIRE(g.normal == reference.normal);
     }
   }
+}
+
+TEST_CASE("normal codes: round trip within 1e-4 rad, unit decodes, background and garbage codes",
+          "[raster][normals]") {
+  // The angle between two directions, from double products of the float components: atan2 of
+  // |a x b| and a . b stays accurate for tiny angles, where acos(a . b) is not.
+  const auto angle = [](glm::dvec3 a, glm::dvec3 b) {
+    return std::atan2(glm::length(glm::cross(a, b)), glm::dot(a, b));
+  };
+  std::vector<glm::vec3> normals = {
+      {1, 0, 0},  {-1, 0, 0},        {0, 1, 0},      {0, -1, 0},          {0, 0, 1},
+      {0, 0, -1}, {-0.0f, -0.0f, 1}, {0, -0.0f, -1}, {0.6f, 0.0f, -0.8f}, {0.0f, -0.8f, 0.6f}};
+  std::mt19937 rng(7);
+  std::normal_distribution<float> gauss;
+  for (int i = 0; i < 200000; ++i) {
+    glm::vec3 v(gauss(rng), gauss(rng), gauss(rng));
+    if (i % 4 == 1) v.z *= 1e-6f;  // grazing: the folded and unfolded halves meet at z = 0
+    if (glm::length(v) > 1e-3f) normals.push_back(glm::normalize(v));
+  }
+  double worst = 0.0, worst_length = 0.0;
+  for (const glm::vec3& n : normals) {
+    const std::uint32_t code = encode_normal(n);
+    REQUIRE(code != kNoNormal);
+    const glm::vec3 d = decode_normal(code);
+    worst = std::max(worst, angle(glm::dvec3(n), glm::dvec3(d)));
+    worst_length = std::max(worst_length, std::abs(glm::length(glm::dvec3(d)) - 1.0));
+    // Same sign of z: a normal facing the camera never decodes facing away.
+    if (n.z > 1e-4f) REQUIRE(d.z > 0.0f);
+  }
+  INFO("worst angle " << worst << " rad, worst |length - 1| " << worst_length);
+  CHECK(worst < 1e-4);
+  CHECK(worst_length < 1e-6);
+  // The axes come back exactly.
+  for (const glm::vec3 axis :
+       {glm::vec3(1, 0, 0), glm::vec3(0, -1, 0), glm::vec3(0, 0, 1), glm::vec3(0, 0, -1)}) {
+    CHECK(decode_normal(encode_normal(axis)) == axis);
+  }
+  // Background decodes to zero; degenerate input encodes as (0, 0, 1), never as background.
+  CHECK(decode_normal(kNoNormal) == glm::vec3(0.0f));
+  const float nan = std::numeric_limits<float>::quiet_NaN();
+  const float inf = std::numeric_limits<float>::infinity();
+  const std::uint32_t up = encode_normal({0, 0, 1});
+  CHECK(encode_normal({0, 0, 0}) == up);
+  CHECK(encode_normal({nan, 0, 1}) == up);
+  CHECK(encode_normal({inf, 0, 0}) == up);
+  // Any other 32 bits, even a code the encoder never makes, decode to a finite unit vector, and
+  // the bulk decoder agrees with the single one.
+  std::vector<std::uint32_t> codes;
+  for (std::uint64_t c = 0; c <= 0xFFFFFFFFull; c += 65521)
+    codes.push_back(static_cast<std::uint32_t>(c));
+  for (std::uint32_t c : {0x80000000u, 0x00008000u, 0x7FFF8000u, 0x80007FFFu, 0xFFFFFFFFu}) {
+    codes.push_back(c);
+  }
+  codes.push_back(kNoNormal);
+  std::vector<float> xyz(3 * codes.size());
+  decode_normals(codes.data(), codes.size(), xyz.data());
+  std::size_t bad = 0, disagree = 0;
+  for (std::size_t i = 0; i < codes.size(); ++i) {
+    const glm::vec3 d = decode_normal(codes[i]);
+    disagree += d != glm::vec3(xyz[3 * i], xyz[3 * i + 1], xyz[3 * i + 2]);
+    if (codes[i] == kNoNormal) continue;
+    bad += !(std::abs(glm::length(glm::dvec3(d)) - 1.0) < 1e-6);
+  }
+  CHECK(bad == 0);
+  CHECK(disagree == 0);
 }

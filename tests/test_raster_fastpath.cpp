@@ -42,9 +42,7 @@ GBuffer render(const Scene& scene, const Camera& camera, int w, int h, int threa
 
 void require_identical(const GBuffer& a, const GBuffer& b) {
   REQUIRE(same_bits(a.depth, b.depth));
-  REQUIRE(same_bits(a.normal_x, b.normal_x));
-  REQUIRE(same_bits(a.normal_y, b.normal_y));
-  REQUIRE(same_bits(a.normal_z, b.normal_z));
+  REQUIRE(a.normal == b.normal);
   REQUIRE(a.material == b.material);
 }
 
@@ -216,8 +214,7 @@ TEST_CASE("G-buffer planes start on a cache line, at any size", "[raster]") {
     const GBuffer g = render(soup.scene, cam, w, h, 1, SimdRequest::kScalar, true);
     INFO(w << "x" << h);
     for (const void* plane :
-         {static_cast<const void*>(g.depth.data()), static_cast<const void*>(g.normal_x.data()),
-          static_cast<const void*>(g.normal_y.data()), static_cast<const void*>(g.normal_z.data()),
+         {static_cast<const void*>(g.depth.data()), static_cast<const void*>(g.normal.data()),
           static_cast<const void*>(g.material.data()),
           static_cast<const void*>(g.fragments.data())}) {
       REQUIRE(reinterpret_cast<std::uintptr_t>(plane) % 64 == 0);
@@ -307,8 +304,8 @@ TEST_CASE("resolved normals and materials are those of the triangle at each pixe
     for (std::size_t i = 0; i < g.pixel_count(); ++i) {
       const int want = expected[i];
       if (want < 0) {
-        mismatches += g.material[i] != kNoMaterial || g.depth[i] != 0.0f || g.normal_x[i] != 0.0f ||
-                      g.normal_y[i] != 0.0f || g.normal_z[i] != 0.0f;
+        mismatches +=
+            g.material[i] != kNoMaterial || g.depth[i] != 0.0f || g.normal[i] != kNoNormal;
         continue;
       }
       const int m = g.material[i];
@@ -318,7 +315,8 @@ TEST_CASE("resolved normals and materials are those of the triangle at each pixe
         continue;
       }
       const glm::vec3 n = face_normal(&soup.corners[3 * static_cast<std::size_t>(m)]);
-      mismatches += g.normal_x[i] != n.x || g.normal_y[i] != n.y || g.normal_z[i] != n.z;
+      // The resolve stores the code of exactly this normal.
+      mismatches += g.normal[i] != encode_normal(n);
     }
     REQUIRE(mismatches == 0);
   }
@@ -334,18 +332,14 @@ GBuffer synthetic_gbuffer(int w, int h, MaterialOf material_of) {
   g.height = h;
   const std::size_t n = g.pixel_count();
   g.depth.assign(n, 1.0f);
-  g.normal_x.resize(n);
-  g.normal_y.resize(n);
-  g.normal_z.resize(n);
+  g.normal.resize(n);
   g.material.resize(n);
   for (int y = 0; y < h; ++y) {
     for (int x = 0; x < w; ++x) {
       const std::size_t i = static_cast<std::size_t>(y) * w + x;
       const glm::vec3 v = glm::normalize(glm::vec3(std::sin(0.05f * static_cast<float>(x)),
                                                    std::cos(0.07f * static_cast<float>(y)), 1.0f));
-      g.normal_x[i] = v.x;
-      g.normal_y[i] = v.y;
-      g.normal_z[i] = v.z;
+      g.normal[i] = encode_normal(v);
       g.material[i] = material_of(x, y);
     }
   }

@@ -154,9 +154,7 @@ View point_view(glm::dvec3 point, glm::dvec3 normal, glm::dvec3 to_eye) {
   view.gbuffer.width = view.gbuffer.height = 1;
   view.gbuffer.depth = {static_cast<float>(distance)};
   const glm::dvec3 n = glm::dmat3(view.camera.view()) * normal;
-  view.gbuffer.normal_x = {static_cast<float>(n.x)};
-  view.gbuffer.normal_y = {static_cast<float>(n.y)};
-  view.gbuffer.normal_z = {static_cast<float>(n.z)};
+  view.gbuffer.normal = {softao::encode_normal(glm::vec3(n))};
   view.projection.width = view.projection.height = 1;
   view.projection.tan_half_fov_x = view.projection.tan_half_fov_y =
       static_cast<float>(std::tan(5.0 * kPi / 180.0));
@@ -185,9 +183,8 @@ View floor_view(glm::dvec3 eye, double tan_half_fov, int width,
   view.gbuffer.width = view.gbuffer.height = width;
   const std::size_t count = static_cast<std::size_t>(width) * width;
   view.gbuffer.depth.assign(count, 0.0f);
-  view.gbuffer.normal_x.assign(count, 0.0f);
-  view.gbuffer.normal_y.assign(count, 0.0f);
-  view.gbuffer.normal_z.assign(count, 1.0f);  // the floor faces the camera
+  view.gbuffer.normal.assign(
+      count, softao::encode_normal({0.0f, 0.0f, 1.0f}));  // the floor faces the camera
   floor_points.assign(count, glm::dvec3(0.0));
   const glm::dmat3 rotation(glm::inverse(view.camera.view()));
   const double t = static_cast<double>(view.projection.tan_half_fov_x);

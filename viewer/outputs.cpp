@@ -130,24 +130,19 @@ std::vector<std::uint8_t> ao_to_gray8(std::span<const float> ao) {
 }
 
 std::vector<std::uint8_t> normals_to_rgb8(const GBuffer& g) {
+  const std::vector<float> xyz = normals_interleaved(g);
   std::vector<std::uint8_t> rgb(g.pixel_count() * 3, 0);
   for (std::size_t i = 0; i < g.pixel_count(); ++i) {
     const bool background = g.depth[i] <= 0.0f;
     if (background) continue;
-    rgb[3 * i + 0] = to_byte(g.normal_x[i] * 0.5f + 0.5f);
-    rgb[3 * i + 1] = to_byte(g.normal_y[i] * 0.5f + 0.5f);
-    rgb[3 * i + 2] = to_byte(g.normal_z[i] * 0.5f + 0.5f);
+    for (int c = 0; c < 3; ++c) rgb[3 * i + c] = to_byte(xyz[3 * i + c] * 0.5f + 0.5f);
   }
   return rgb;
 }
 
 std::vector<float> normals_interleaved(const GBuffer& g) {
   std::vector<float> xyz(g.pixel_count() * 3);
-  for (std::size_t i = 0; i < g.pixel_count(); ++i) {
-    xyz[3 * i + 0] = g.normal_x[i];
-    xyz[3 * i + 1] = g.normal_y[i];
-    xyz[3 * i + 2] = g.normal_z[i];
-  }
+  decode_normals(g.normal.data(), g.pixel_count(), xyz.data());
   return xyz;
 }
 

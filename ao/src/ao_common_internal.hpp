@@ -63,9 +63,7 @@ inline Status check_gbuffer(const char* pass, const GBuffer& gbuffer, bool need_
     return Status::error(who + "G-buffer depth holds " + std::to_string(gbuffer.depth.size()) +
                          " values for " + std::to_string(gbuffer.pixel_count()) + " pixels");
   }
-  if (need_normals && gbuffer.pixel_count() > 0 &&
-      (!gbuffer.has_normals() || gbuffer.normal_y.size() != gbuffer.pixel_count() ||
-       gbuffer.normal_z.size() != gbuffer.pixel_count())) {
+  if (need_normals && gbuffer.pixel_count() > 0 && !gbuffer.has_normals()) {
     return Status::error(who + "G-buffer normals are missing (resolve GBufferChannels::normals)");
   }
   return Status();
@@ -125,9 +123,7 @@ inline Status begin_pass(const char* pass, const GBuffer& gbuffer, const Project
 inline PassInputs pass_inputs(const GBuffer& gbuffer, const Projection& projection) {
   PassInputs in;
   in.depth = gbuffer.depth.data();
-  in.normal_x = gbuffer.normal_x.data();
-  in.normal_y = gbuffer.normal_y.data();
-  in.normal_z = gbuffer.normal_z.data();
+  in.normal = gbuffer.normal.data();
   in.width = gbuffer.width;
   in.height = gbuffer.height;
   in.two_over_width = 2.0f / static_cast<float>(gbuffer.width);

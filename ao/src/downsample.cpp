@@ -42,12 +42,8 @@ Status downsample_gbuffer(Context& context, const GBuffer& full, int factor, boo
   params.depth = full.depth.data();
   params.out_depth = reduced.depth.data();
   if (with_normals) {
-    params.normal[0] = full.normal_x.data();
-    params.normal[1] = full.normal_y.data();
-    params.normal[2] = full.normal_z.data();
-    params.out_normal[0] = reduced.normal_x.data();
-    params.out_normal[1] = reduced.normal_y.data();
-    params.out_normal[2] = reduced.normal_z.data();
+    params.normal = full.normal.data();
+    params.out_normal = reduced.normal.data();
   }
   params.full_width = full.width;
   params.width = width;

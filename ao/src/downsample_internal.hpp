@@ -1,14 +1,17 @@
 // softao — downsample kernel interface shared by downsample.cpp and the kernel translation units.
 #pragma once
 #include <cstddef>
+#include <cstdint>
+
+#include "softao/gbuffer.hpp"
 
 namespace softao::downsample_detail {
 
 struct KernelParams {
-  const float* depth = nullptr;                          // full resolution
-  const float* normal[3] = {nullptr, nullptr, nullptr};  // full resolution, or all null
-  float* out_depth = nullptr;                            // reduced, width floats per row
-  float* out_normal[3] = {nullptr, nullptr, nullptr};    // reduced, when normal[0] is set
+  const float* depth = nullptr;           // full resolution
+  const std::uint32_t* normal = nullptr;  // full-resolution normal codes, or null
+  float* out_depth = nullptr;             // reduced, width floats per row
+  std::uint32_t* out_normal = nullptr;    // reduced, when normal is set
   int full_width = 0;
   int width = 0;  // reduced
   int factor = 1;

@@ -31,8 +31,8 @@ void pick_pixel(const KernelParams& p, int x, int y_begin, int y_end, std::size_
   }
   const bool found = nearest < __builtin_inff();
   p.out_depth[out] = found ? nearest : 0.0f;
-  if (p.normal[0] != nullptr) {
-    for (int c = 0; c < 3; ++c) p.out_normal[c][out] = found ? p.normal[c][chosen] : 0.0f;
+  if (p.normal != nullptr) {
+    p.out_normal[out] = found ? p.normal[chosen] : kNoNormal;
   }
 }
 
@@ -69,8 +69,11 @@ inline void pick_group(const KernelParams& p, int x0, int y_begin, int y_end, st
   }
   const vmask found = nearest < infinity;
   store(p.out_depth + out, select(found, nearest, zero));
-  if (p.normal[0] != nullptr) {
-    for (int c = 0; c < 3; ++c) store(p.out_normal[c] + out, gather(p.normal[c], chosen, found));
+  if (p.normal != nullptr) {
+    const auto* normal = reinterpret_cast<const std::int32_t*>(p.normal);
+    store_i(reinterpret_cast<std::int32_t*>(p.out_normal + out),
+            select(found, gather_i(normal, chosen, found),
+                   splat_i(static_cast<std::int32_t>(kNoNormal))));
   }
 }
 

@@ -5,6 +5,8 @@
 // a select, and the only branches are on whole groups (all lanes done), so both paths execute
 // the same operations in the same order and give bit-identical results.
 
+#include "normal_code.inl"
+
 namespace {
 
 using hbao_detail::KernelParams;
@@ -82,9 +84,8 @@ inline PixelGroup setup_group(const KernelParams& p, int x0, int y, int count, v
   g.minus_py = splat(0.0f) - g.py;
 
   const std::size_t row = static_cast<std::size_t>(y) * static_cast<std::size_t>(p.width);
-  vfloat nx = load_group(p.normal_x + row, x0, count);
-  vfloat ny = load_group(p.normal_y + row, x0, count);
-  vfloat nz = load_group(p.normal_z + row, x0, count);
+  vfloat nx, ny, nz;
+  decode_normals(load_normal_codes(p.normal + row + x0, count), nx, ny, nz);
   // N . r with r.z = -1; a normal facing away from the eye is turned around (then the tangent
   // below always points along the march direction).
   vfloat n_dot_r = nx * g.rx + ny * g.ry - nz;

@@ -3,14 +3,15 @@
 // the per-ISA kernel translation units, where an inline function could be emitted with AVX
 // instructions and picked by the linker for the scalar build too.
 #pragma once
+#include <cstdint>
+
+#include "softao/gbuffer.hpp"
 
 namespace softao::ao_detail {
 
 struct PassInputs {
-  const float* depth = nullptr;     // linear depth, 0 / non-finite / negative = background
-  const float* normal_x = nullptr;  // view-space face normal, planar
-  const float* normal_y = nullptr;
-  const float* normal_z = nullptr;
+  const float* depth = nullptr;           // linear depth, 0 / non-finite / negative = background
+  const std::uint32_t* normal = nullptr;  // view-space face normal codes (softao/gbuffer.hpp)
   int width = 0;
   int height = 0;
   float two_over_width = 0.0f;   // 2 / W: pixel centre to NDC x

@@ -3,6 +3,8 @@
 //   namespace softao::ssao_<path> { using namespace simd_<path>; ... }
 // Eight horizontally adjacent pixels per group; per-lane decisions are masks and selects.
 
+#include "normal_code.inl"
+
 namespace {
 
 using ssao_detail::KernelParams;
@@ -44,9 +46,8 @@ inline PixelGroup setup_group(const KernelParams& p, int x0, int y, int count, v
   g.pz = zero - g.depth;
 
   const std::size_t row = static_cast<std::size_t>(y) * static_cast<std::size_t>(p.width);
-  vfloat nx = load_group(p.normal_x + row, x0, count);
-  vfloat ny = load_group(p.normal_y + row, x0, count);
-  vfloat nz = load_group(p.normal_z + row, x0, count);
+  vfloat nx, ny, nz;
+  decode_normals(load_normal_codes(p.normal + row + x0, count), nx, ny, nz);
   const vfloat n_dot_r = nx * rx + ny * ry - nz;  // eye ray r = (rx, ry, -1)
   const vmask facing_away = n_dot_r > zero;       // turn the normal towards the eye
   g.nx = select(facing_away, zero - nx, nx);

@@ -163,6 +163,9 @@ inline vint operator^(vint a, vint b) {
 inline vint shr_logical(vint a, int n) {
   return {_mm256_srli_epi32(a.v, n)};
 }
+inline vint shr_arith(vint a, int n) {
+  return {_mm256_srai_epi32(a.v, n)};
+}
 inline vint shl(vint a, int n) {
   return {_mm256_slli_epi32(a.v, n)};
 }
@@ -240,31 +243,6 @@ inline std::int32_t lane(vint a, int i) {
 
 // ---- additions for the raster resolve and the shading pass --------------------------------
 
-// Eight 4-float records, transposed: out[c] lane i = base[4 * idx[i] + c] for active lanes, 0 for
-// inactive ones (their records are never read). Eight 128-bit loads and a 4x4 transpose per
-// half: cheaper than four gathers on Zen.
-inline void gather_records4(const float* base, vint idx, vmask active, vfloat out[4]) {
-  alignas(32) std::int32_t id[8];
-  _mm256_store_si256(reinterpret_cast<__m256i*>(id), idx.v);
-  const int m = _mm256_movemask_ps(active.v);
-  __m128 r[8];
-  for (int i = 0; i < 8; ++i) {
-    const float* record = base + 4 * static_cast<std::size_t>(static_cast<std::uint32_t>(id[i]));
-    r[i] = (m == 0xFF || ((m >> i) & 1) != 0) ? _mm_loadu_ps(record) : _mm_setzero_ps();
-  }
-  const __m256 t0 = _mm256_insertf128_ps(_mm256_castps128_ps256(r[0]), r[4], 1);
-  const __m256 t1 = _mm256_insertf128_ps(_mm256_castps128_ps256(r[1]), r[5], 1);
-  const __m256 t2 = _mm256_insertf128_ps(_mm256_castps128_ps256(r[2]), r[6], 1);
-  const __m256 t3 = _mm256_insertf128_ps(_mm256_castps128_ps256(r[3]), r[7], 1);
-  const __m256 a = _mm256_unpacklo_ps(t0, t1);  // x0 x1 y0 y1 | x4 x5 y4 y5
-  const __m256 b = _mm256_unpackhi_ps(t0, t1);  // z0 z1 w0 w1 | z4 z5 w4 w5
-  const __m256 c = _mm256_unpacklo_ps(t2, t3);  // x2 x3 y2 y3 | x6 x7 y6 y7
-  const __m256 d = _mm256_unpackhi_ps(t2, t3);  // z2 z3 w2 w3 | z6 z7 w6 w7
-  out[0].v = _mm256_shuffle_ps(a, c, _MM_SHUFFLE(1, 0, 1, 0));
-  out[1].v = _mm256_shuffle_ps(a, c, _MM_SHUFFLE(3, 2, 3, 2));
-  out[2].v = _mm256_shuffle_ps(b, d, _MM_SHUFFLE(1, 0, 1, 0));
-  out[3].v = _mm256_shuffle_ps(b, d, _MM_SHUFFLE(3, 2, 3, 2));
-}
 // The low 16 bits of lanes [0, n) to p[0], ..., p[n - 1]; p[n..7] are not touched.
 inline void store_u16_first(std::uint16_t* p, vint a, int n) {
   const __m128i low16 = _mm_set1_epi32(0xFFFF);
@@ -380,30 +358,6 @@ inline vdmask operator&(vdmask a, vdmask b) {
 }
 inline vdouble select(vdmask m, vdouble a, vdouble b) {
   return {_mm256_blendv_pd(b.lo, a.lo, m.lo), _mm256_blendv_pd(b.hi, a.hi, m.hi)};
-}
-// Lanes [0, n) as n consecutive 4-float records: p[4i + c] = lane i of (a, b, c, d)[c]. Floats
-// past record n - 1 are not touched. A 4 × 8 transpose: unpacks within 128-bit lanes give
-// r_k = records {k, k + 4}, and 128-bit permutes put them in order.
-inline void store_records4(float* p, vfloat a, vfloat b, vfloat c, vfloat d, int n) {
-  const __m256 ab_lo = _mm256_unpacklo_ps(a.v, b.v), ab_hi = _mm256_unpackhi_ps(a.v, b.v);
-  const __m256 cd_lo = _mm256_unpacklo_ps(c.v, d.v), cd_hi = _mm256_unpackhi_ps(c.v, d.v);
-  const auto pd = [](__m256 x) { return _mm256_castps_pd(x); };
-  const auto ps = [](__m256d x) { return _mm256_castpd_ps(x); };
-  const __m256 r0 = ps(_mm256_unpacklo_pd(pd(ab_lo), pd(cd_lo)));
-  const __m256 r1 = ps(_mm256_unpackhi_pd(pd(ab_lo), pd(cd_lo)));
-  const __m256 r2 = ps(_mm256_unpacklo_pd(pd(ab_hi), pd(cd_hi)));
-  const __m256 r3 = ps(_mm256_unpackhi_pd(pd(ab_hi), pd(cd_hi)));
-  const __m256 out[4] = {_mm256_permute2f128_ps(r0, r1, 0x20), _mm256_permute2f128_ps(r2, r3, 0x20),
-                         _mm256_permute2f128_ps(r0, r1, 0x31),
-                         _mm256_permute2f128_ps(r2, r3, 0x31)};
-  if (n >= kLanes) {
-    for (int k = 0; k < 4; ++k) _mm256_storeu_ps(p + 8 * k, out[k]);
-    return;
-  }
-  for (int k = 0; k < 4; ++k) {  // record 2k, then 2k + 1
-    if (2 * k < n) _mm_storeu_ps(p + 8 * k, _mm256_castps256_ps128(out[k]));
-    if (2 * k + 1 < n) _mm_storeu_ps(p + 8 * k + 4, _mm256_extractf128_ps(out[k], 1));
-  }
 }
 
 }  // namespace softao::simd_avx2

@@ -171,6 +171,9 @@ inline vint operator^(vint a, vint b) {
 inline vint shr_logical(vint a, int n) {
   return {_mm512_srli_epi32(a.v, static_cast<unsigned>(n))};
 }
+inline vint shr_arith(vint a, int n) {
+  return {_mm512_srai_epi32(a.v, static_cast<unsigned>(n))};
+}
 inline vint shl(vint a, int n) {
   return {_mm512_slli_epi32(a.v, static_cast<unsigned>(n))};
 }
@@ -249,14 +252,6 @@ inline std::int32_t lane(vint a, int i) {
   return t[i];
 }
 
-// Normals and material bits of 16 pixels: lane l of out[c] = base[4 * idx[l] + c] (0 where
-// inactive; inactive indices are never read). Four gathers of one channel each.
-inline void gather_records4(const float* base, vint idx, vmask active, vfloat out[4]) {
-  const __m512i scaled = _mm512_slli_epi32(idx.v, 2);  // records are < 2^30 floats
-  for (int c = 0; c < 4; ++c) {
-    out[c].v = _mm512_mask_i32gather_ps(_mm512_setzero_ps(), active.v, scaled, base + c, 4);
-  }
-}
 // The low 16 bits of lanes [0, n) to p[0], ..., p[n - 1]; p[n..15] are not touched.
 inline void store_u16_first(std::uint16_t* p, vint a, int n) {
   const __mmask16 m = n >= kLanes ? __mmask16{0xFFFF} : static_cast<__mmask16>((1u << n) - 1u);
@@ -341,32 +336,6 @@ inline vdmask operator&(vdmask a, vdmask b) {
 }
 inline vdouble select(vdmask m, vdouble a, vdouble b) {
   return {_mm512_mask_blend_pd(m.lo, b.lo, a.lo), _mm512_mask_blend_pd(m.hi, b.hi, a.hi)};
-}
-// Lanes [0, n) as n consecutive 4-float records: p[4i + c] = lane i of (a, b, c, d)[c]. Floats
-// past record n - 1 are not touched. A 4 × 16 transpose: unpacks within 128-bit lanes give
-// r_k = records {k, k + 4, k + 8, k + 12}, and two rounds of 128-bit shuffles put them in order.
-inline void store_records4(float* p, vfloat a, vfloat b, vfloat c, vfloat d, int n) {
-  const __m512 ab_lo = _mm512_unpacklo_ps(a.v, b.v), ab_hi = _mm512_unpackhi_ps(a.v, b.v);
-  const __m512 cd_lo = _mm512_unpacklo_ps(c.v, d.v), cd_hi = _mm512_unpackhi_ps(c.v, d.v);
-  const auto pd = [](__m512 x) { return _mm512_castps_pd(x); };
-  const auto ps = [](__m512d x) { return _mm512_castpd_ps(x); };
-  const __m512 r0 = ps(_mm512_unpacklo_pd(pd(ab_lo), pd(cd_lo)));
-  const __m512 r1 = ps(_mm512_unpackhi_pd(pd(ab_lo), pd(cd_lo)));
-  const __m512 r2 = ps(_mm512_unpacklo_pd(pd(ab_hi), pd(cd_hi)));
-  const __m512 r3 = ps(_mm512_unpackhi_pd(pd(ab_hi), pd(cd_hi)));
-  const __m512 t0 = _mm512_shuffle_f32x4(r0, r1, 0x44), t1 = _mm512_shuffle_f32x4(r2, r3, 0x44);
-  const __m512 t2 = _mm512_shuffle_f32x4(r0, r1, 0xEE), t3 = _mm512_shuffle_f32x4(r2, r3, 0xEE);
-  const __m512 out[4] = {_mm512_shuffle_f32x4(t0, t1, 0x88), _mm512_shuffle_f32x4(t0, t1, 0xDD),
-                         _mm512_shuffle_f32x4(t2, t3, 0x88), _mm512_shuffle_f32x4(t2, t3, 0xDD)};
-  for (int k = 0; k < 4; ++k) {
-    const int records = n - 4 * k;  // records of out[k] to write
-    if (records <= 0) break;
-    if (records >= 4) {
-      _mm512_storeu_ps(p + 16 * k, out[k]);
-    } else {
-      _mm512_mask_storeu_ps(p + 16 * k, static_cast<__mmask16>((1u << (4 * records)) - 1u), out[k]);
-    }
-  }
 }
 
 }  // namespace softao::simd_avx512

@@ -228,6 +228,10 @@ inline vint shr_logical(vint a, int n) {
   SOFTAO_LANES a.v[i] = static_cast<std::int32_t>(static_cast<std::uint32_t>(a.v[i]) >> n);
   return a;
 }
+inline vint shr_arith(vint a, int n) {  // sign-filling, as vpsrad does
+  SOFTAO_LANES a.v[i] = a.v[i] >> n;
+  return a;
+}
 inline vint shl(vint a, int n) {
   SOFTAO_LANES a.v[i] = static_cast<std::int32_t>(static_cast<std::uint32_t>(a.v[i]) << n);
   return a;
@@ -320,15 +324,6 @@ inline std::int32_t lane(vint a, int i) {
 
 // ---- additions for the raster resolve and the shading pass --------------------------------
 
-// Eight 4-float records, transposed: out[c] lane i = base[4 * idx[i] + c] for active lanes, 0 for
-// inactive ones (their records are never read).
-inline void gather_records4(const float* base, vint idx, vmask active, vfloat out[4]) {
-  for (int c = 0; c < 4; ++c) {
-    SOFTAO_LANES out[c].v[i] =
-        active.v[i] ? base[4 * static_cast<std::size_t>(static_cast<std::uint32_t>(idx.v[i])) + c]
-                    : 0.0f;
-  }
-}
 // The low 16 bits of lanes [0, n) to p[0], ..., p[n - 1]; p[n..7] are not touched.
 inline void store_u16_first(std::uint16_t* p, vint a, int n) {
   for (int i = 0; i < n && i < 8; ++i) p[i] = static_cast<std::uint16_t>(a.v[i]);
@@ -436,15 +431,6 @@ inline vdouble select(vdmask m, vdouble a, vdouble b) {
   vdouble r;
   SOFTAO_LANES r.v[i] = m.v[i] ? a.v[i] : b.v[i];
   return r;
-}
-// Lanes [0, n) as n consecutive 4-float records: p[4i + c] = lane i of (a, b, c, d)[c].
-inline void store_records4(float* p, vfloat a, vfloat b, vfloat c, vfloat d, int n) {
-  for (int i = 0; i < n && i < kLanes; ++i) {
-    p[4 * i] = a.v[i];
-    p[4 * i + 1] = b.v[i];
-    p[4 * i + 2] = c.v[i];
-    p[4 * i + 3] = d.v[i];
-  }
 }
 
 #undef SOFTAO_LANES

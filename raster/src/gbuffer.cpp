@@ -44,9 +44,7 @@ void resize_gbuffer(int width, int height, const GBufferChannels& channels, GBuf
       plane.clear();
     }
   };
-  size(channels.normals, g.normal_x);
-  size(channels.normals, g.normal_y);
-  size(channels.normals, g.normal_z);
+  size(channels.normals, g.normal);
   size(channels.materials, g.material);
   size(channels.fragments, g.fragments);
 }

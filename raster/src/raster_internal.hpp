@@ -5,6 +5,8 @@
 #include <cstdint>
 #include <vector>
 
+#include "softao/gbuffer.hpp"
+
 namespace softao {
 struct Mesh;
 }
@@ -131,11 +133,11 @@ struct alignas(64) Chunk {
   std::uint32_t bad_index = 0;
 };
 
-// Every binned piece's attributes as 4-float records indexed by global id: normal x, y, z and
-// the material id's bits. One 128-bit load per pixel fetches all four channels in resolve.
+// Every binned piece's attributes, indexed by global id: its face normal's code (softao/
+// gbuffer.hpp) and its material id. Two planes, so a resolve that needs one gathers only it.
 struct FlatAttributes {
-  static constexpr std::size_t kRecord = 4;
-  std::vector<float> records;
+  std::vector<std::uint32_t> normals;
+  std::vector<std::uint32_t> materials;
 };
 
 // The raster targets: padded to whole tiles so kernels never bounds-check rows.
@@ -159,17 +161,13 @@ struct ReducedOutputs {
   const int* columns = nullptr;  // width + 1 block begins (reduced_block_begin)
   bool aligned_columns = false;  // columns[x] == factor * x for every x
   float* depth = nullptr;
-  float* normal_x = nullptr;  // null: depth only
-  float* normal_y = nullptr;
-  float* normal_z = nullptr;
+  std::uint32_t* normal = nullptr;  // null: depth only
 };
 
 // The resolve's destination rows (stride = width); null channels are not resolved.
 struct ResolveOutputs {
   float* depth = nullptr;
-  float* normal_x = nullptr;
-  float* normal_y = nullptr;
-  float* normal_z = nullptr;
+  std::uint32_t* normal = nullptr;
   std::uint16_t* material = nullptr;
   // Non-null: the tile stage also fills this reduced G-buffer (factor 2 or 4 dividing both
   // image sides, so every block lies inside one tile).
@@ -205,10 +203,10 @@ struct Kernels {
   // matrix and writes vertices [out_begin, out_begin + count) of `out`.
   void (*transform)(const float* positions, std::size_t count, const float* matrix,
                     const ScreenMapping& mapping, VertexBuffer& out, std::size_t out_begin);
-  // The attribute records of `count` binned pieces from their sources: 4 floats each (the
-  // FlatAttributes layout), written to records[0, 4 * count).
+  // The attributes of `count` binned pieces from their sources (the FlatAttributes planes),
+  // written to normals[0, count) and materials[0, count).
   void (*face_attributes)(const VertexBuffer& vertices, const FaceSource* faces, std::size_t count,
-                          float* records);
+                          std::uint32_t* normals, std::uint32_t* materials);
   // Rasterizes every chunk's bin of tile (tx, ty), in chunk order, in the worker's scratch, then
   // resolves the tile into linear depth and, where the pointers are non-null, normals and
   // material ids, and copies it to the targets' visibility buffer.

@@ -190,11 +190,7 @@ ResolveOutputs Rasterizer::Impl::prepare_outputs(const GBufferChannels& channels
   resize_gbuffer(targets.width, targets.height, channels, out);
   ResolveOutputs dst;
   dst.depth = out.depth.data();
-  if (channels.normals) {
-    dst.normal_x = out.normal_x.data();
-    dst.normal_y = out.normal_y.data();
-    dst.normal_z = out.normal_z.data();
-  }
+  if (channels.normals) dst.normal = out.normal.data();
   if (channels.materials) dst.material = out.material.data();
   return dst;
 }
@@ -238,11 +234,7 @@ ReducedOutputs Rasterizer::Impl::prepare_reduced(int factor, bool with_normals, 
   out.aligned_columns = reduced_block_table(targets.width, reduced.width, factor, columns);
   out.columns = columns.data();
   out.depth = reduced.depth.data();
-  if (with_normals) {
-    out.normal_x = reduced.normal_x.data();
-    out.normal_y = reduced.normal_y.data();
-    out.normal_z = reduced.normal_z.data();
-  }
+  if (with_normals) out.normal = reduced.normal.data();
   return out;
 }
 
@@ -379,14 +371,17 @@ Status Rasterizer::render(const Scene& scene, const Camera& camera, int width, i
   if (ids >= 0x7FFFFFFFu) {
     return Status::error("scene: more than 2^31 triangle pieces survive clipping");
   }
-  // Attributes become one dense record per piece, indexed by global id, for the resolve.
+  // Attributes become dense planes indexed by global id, for the resolve.
   FlatAttributes& fa = im.attributes;
-  fa.records.resize(frame.attributes ? FlatAttributes::kRecord * ids : 0);
+  fa.normals.resize(frame.attributes ? ids : 0);
+  const bool with_materials = frame.attributes && channels.materials;
+  fa.materials.resize(with_materials ? ids : 0);
   if (frame.attributes) {
     im.context.pool().parallel_for(chunk_count, [&](std::size_t c, int) {
       const Chunk& chunk = im.chunks[c];
       im.kernels.face_attributes(im.vertices, chunk.faces.data(), chunk.setup_count,
-                                 fa.records.data() + FlatAttributes::kRecord * chunk.first_id);
+                                 fa.normals.data() + chunk.first_id,
+                                 with_materials ? fa.materials.data() + chunk.first_id : nullptr);
     });
   }
   stats.bin_ms = elapsed_ms(start);

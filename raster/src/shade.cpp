@@ -66,9 +66,7 @@ Status shade(Context& context, const GBuffer& g, const Projection& projection, c
   }
 
   shade_detail::KernelParams p;
-  p.normal_x = g.normal_x.data();
-  p.normal_y = g.normal_y.data();
-  p.normal_z = g.normal_z.data();
+  p.normal = g.normal.data();
   p.ao = ao;
   p.material = g.material.data();
   p.width = g.width;

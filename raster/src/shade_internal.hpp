@@ -3,6 +3,8 @@
 #include <cstddef>
 #include <cstdint>
 
+#include "softao/gbuffer.hpp"
+
 namespace softao::shade_detail {
 
 inline constexpr int kSrgbTableSize = 4096;  // linear [0, 1] in 4096 steps, 4097 entries
@@ -11,10 +13,8 @@ inline constexpr int kRowsPerBand = 8;       // fixed work split (thread-count i
 inline constexpr int kMaxIntegerShininess = 1 << 16;
 
 struct KernelParams {
-  const float* normal_x = nullptr;
-  const float* normal_y = nullptr;
-  const float* normal_z = nullptr;
-  const float* ao = nullptr;  // may be null: k_A = 1
+  const std::uint32_t* normal = nullptr;  // normal codes (softao/gbuffer.hpp)
+  const float* ao = nullptr;              // may be null: k_A = 1
   const std::uint16_t* material = nullptr;
   int width = 0;
   int height = 0;

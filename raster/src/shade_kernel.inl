@@ -5,6 +5,8 @@
 // specular_term = specular * max(n.h, 0)^shininess where n.l > 0, h = normalize(l + v);
 // 8-bit sRGB through a table indexed by round(clamp(colour, 0, 1) * 4096).
 
+#include "normal_code.inl"
+
 namespace {
 
 using shade_detail::KernelParams;
@@ -74,10 +76,8 @@ inline vint srgb_index(vfloat c) {
 
 // The inputs of one group of 8 pixels, read straight from the G-buffer or from a padded copy.
 struct GroupInput {
-  const float* nx;
-  const float* ny;
-  const float* nz;
-  const float* ao;  // may be null
+  const std::uint32_t* normal;  // codes
+  const float* ao;              // may be null
   const std::uint16_t* material;
 };
 
@@ -101,7 +101,8 @@ inline void base_colours(const KernelParams& p, vint material, vmask lit, vfloat
 inline vint shade_group(const KernelParams& p, const GroupInput& in, int x0, float ray_y) {
   const vint material = load_u16(in.material);
   const vmask lit = material < splat_i(p.material_count);
-  const vfloat nx = load(in.nx), ny = load(in.ny), nz = load(in.nz);
+  vfloat nx, ny, nz;
+  decode_normals(load_i(reinterpret_cast<const std::int32_t*>(in.normal)), nx, ny, nz);
   const vfloat lx = splat(p.light[0]), ly = splat(p.light[1]), lz = splat(p.light[2]);
 
   // The view vector v = -normalize(ray), then the half vector's direction l + v.
@@ -148,23 +149,24 @@ void shade_rows(const KernelParams& p, int y_begin, int y_end) {
       const std::size_t i = row + static_cast<std::size_t>(x0);
       const int count = p.width - x0 < kLanes ? p.width - x0 : kLanes;
       if (count == kLanes) {
-        const GroupInput in{p.normal_x + i, p.normal_y + i, p.normal_z + i,
-                            p.ao ? p.ao + i : nullptr, p.material + i};
+        const GroupInput in{p.normal + i, p.ao ? p.ao + i : nullptr, p.material + i};
         write_pixels(out_row, x0, count, shade_group(p, in, x0, ray_y));
         continue;
       }
       // The row's last, partial group: padded copies, the padding is background.
-      float nx[kLanes] = {}, ny[kLanes] = {}, nz[kLanes] = {}, ao[kLanes] = {};
+      std::uint32_t normal[kLanes];
+      float ao[kLanes] = {};
       std::uint16_t material[kLanes];
-      for (int k = 0; k < kLanes; ++k) material[k] = 0xFFFF;
+      for (int k = 0; k < kLanes; ++k) {
+        normal[k] = kNoNormal;
+        material[k] = 0xFFFF;
+      }
       const auto bytes = static_cast<std::size_t>(count) * sizeof(float);
-      std::memcpy(nx, p.normal_x + i, bytes);
-      std::memcpy(ny, p.normal_y + i, bytes);
-      std::memcpy(nz, p.normal_z + i, bytes);
+      std::memcpy(normal, p.normal + i, bytes);
       if (p.ao) std::memcpy(ao, p.ao + i, bytes);
       std::memcpy(material, p.material + i,
                   static_cast<std::size_t>(count) * sizeof(std::uint16_t));
-      const GroupInput in{nx, ny, nz, p.ao ? ao : nullptr, material};
+      const GroupInput in{normal, p.ao ? ao : nullptr, material};
       write_pixels(out_row, x0, count, shade_group(p, in, x0, ray_y));
     }
   }

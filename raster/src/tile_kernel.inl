@@ -5,6 +5,8 @@
 //
 // Included inside namespace softao::raster::<isa> after `using namespace softao::simd_<isa>`.
 
+#include "normal_code.inl"
+
 // ---- vertex transform -----------------------------------------------------------------------
 
 // 8 vertices at a time: view = M·p, then clip-space outcodes, 1/w and snapped screen position.
@@ -63,14 +65,13 @@ inline void transform_vertices(const float* positions, std::size_t count, const 
   }
 }
 
-// Face attribute records of `count` pieces: per piece its triangle's view-space face normal,
-// unit and turned to face the eye (the origin), then its material id's bits, as the 4 floats the
-// resolve fetches by id. In double from the float view-space vertices, in glm's operation order
-// for cross, dot and length, scaled by 1 / length (as the tests' reference computes it), with
-// only lane-exact operations, so all paths write the same bits. A degenerate cross product gives
-// (0, 0, 1).
+// Face attributes of `count` pieces: per piece the code of its triangle's view-space face normal,
+// unit and turned to face the eye (the origin), and (materials non-null) its material id. In double
+// from the float view-space vertices, in glm's operation order for cross, dot and length, scaled by
+// 1 / length (as the tests' reference computes it), with only lane-exact operations, so all paths
+// write the same bits. A degenerate cross product gives (0, 0, 1).
 inline void face_attributes(const VertexBuffer& vertices, const FaceSource* faces,
-                            std::size_t count, float* records) {
+                            std::size_t count, std::uint32_t* normals, std::uint32_t* materials) {
   static_assert(sizeof(FaceSource) == 4 * sizeof(std::int32_t));
   const vint lane4 = iota_i() * splat_i(4);
   const float* const x = vertices.x.data();
@@ -84,7 +85,6 @@ inline void face_attributes(const VertexBuffer& vertices, const FaceSource* face
     const auto* face = reinterpret_cast<const std::int32_t*>(faces + i);
     const vint v0 = gather_i(face, lane4, active), v1 = gather_i(face + 1, lane4, active);
     const vint v2 = gather_i(face + 2, lane4, active);
-    const vint material = gather_i(face + 3, lane4, active);
     const vdouble p0x = to_double(gather(x, v0, active));
     const vdouble p0y = to_double(gather(y, v0, active));
     const vdouble p0z = to_double(gather(z, v0, active));
@@ -109,8 +109,12 @@ inline void face_attributes(const VertexBuffer& vertices, const FaceSource* face
     nx = select(away, -nx, nx);
     ny = select(away, -ny, ny);
     nz = select(away, -nz, nz);
-    store_records4(records + FlatAttributes::kRecord * i, to_float(nx), to_float(ny), to_float(nz),
-                   bitcast_f(material), n);
+    const vint code = encode_normals(to_float(nx), to_float(ny), to_float(nz));
+    store_masked_i(reinterpret_cast<std::int32_t*>(normals + i), active, code);
+    if (materials != nullptr) {
+      store_masked_i(reinterpret_cast<std::int32_t*>(materials + i), active,
+                     gather_i(face + 3, lane4, active));
+    }
   }
 }
 
@@ -524,37 +528,29 @@ template <bool kCountFragments>
 
 // ---- resolve ------------------------------------------------------------------------------
 
-// Normals and material bits of 8 pixels from their attribute records. Neighbouring pixels mostly
-// show the same triangle, so when all 8 ids agree one record is read and broadcast.
-inline void fetch_attributes(const FlatAttributes& attributes, vint id, vmask drawn,
-                             vfloat out[4]) {
-  const float* records = attributes.records.data();
+// One attribute plane's values for 8 pixels by id (`fill` where not drawn). Neighbouring pixels
+// mostly show the same triangle, so when all 8 ids agree one value is read and broadcast.
+inline vint fetch_attribute(const std::uint32_t* plane, vint id, vmask drawn, std::uint32_t fill) {
+  const auto* values = reinterpret_cast<const std::int32_t*>(plane);
   const std::int32_t first = first_lane(id);
-  if (all(drawn & (id == splat_i(first)))) {
-    const float* r = records + FlatAttributes::kRecord * static_cast<std::uint32_t>(first);
-    for (int c = 0; c < 4; ++c) out[c] = splat(r[c]);
-    return;
-  }
-  if (!any(drawn)) {
-    for (int c = 0; c < 4; ++c) out[c] = splat(0.0f);
-    return;
-  }
-  gather_records4(records, id, drawn, out);
+  if (all(drawn & (id == splat_i(first))))
+    return splat_i(values[static_cast<std::uint32_t>(first)]);
+  const vint background = splat_i(static_cast<std::int32_t>(fill));
+  if (!any(drawn)) return background;
+  return select(drawn, gather_i(values, id, drawn), background);
 }
 
 // The full-resolution planes of one row of a tile being resolved (null: not resolved).
 struct ResolveRow {
   float* depth;
-  float* normal_x;
-  float* normal_y;
-  float* normal_z;
+  std::uint32_t* normal;
   std::uint16_t* material;
-  // Normals, which the next reader takes once, in order (the AO pass, at the centre pixel), go
-  // out with non-temporal stores where the row's groups start 16-byte aligned, which skips the
-  // read-for-ownership (24 MB at 1080p: -30% raster time there, NOTES). Depth is never streamed
-  // (HBAO gathers it at random right after), nor are the reduced planes (their tile rows are two
-  // lines; streaming them measured slower). Rows aligned to a whole vector (any width that is a
-  // multiple of 16, since the planes start on a cache line) take one store per vector.
+  // Normal codes, which the next reader takes once, in order (the AO pass, at the centre pixel),
+  // go out with non-temporal stores where the row's groups start 16-byte aligned, which skips the
+  // read-for-ownership (then 24 MB of float normals at 1080p: -30% raster time, NOTES). Depth is
+  // never streamed (HBAO gathers it at random right after), nor are the reduced planes (their tile
+  // rows are two lines; streaming them measured slower). Rows aligned to a whole vector (any width
+  // that is a multiple of 16, since the planes start on a cache line) take one store per vector.
   enum class Stream { kNo, k16, kVector } stream_normals;
 };
 
@@ -577,27 +573,24 @@ inline void resolve_group(const TileView* view, const FlatAttributes& attributes
   } else {
     store_masked(row.depth + x, lanes, linear);
   }
-  if (row.normal_x == nullptr && row.material == nullptr) return;
-  vfloat a[4];
-  fetch_attributes(attributes, id, drawn, a);
-  if (row.normal_x != nullptr) {
-    float* const planes[3] = {row.normal_x + x, row.normal_y + x, row.normal_z + x};
-    for (int c = 0; c < 3; ++c) {
-      if constexpr (kFull) {
-        if (row.stream_normals == ResolveRow::Stream::kVector) {
-          stream_aligned(planes[c], a[c]);
-        } else if (row.stream_normals == ResolveRow::Stream::k16) {
-          stream(planes[c], a[c]);
-        } else {
-          store(planes[c], a[c]);
-        }
+  if (row.normal != nullptr) {
+    const vfloat code = bitcast_f(fetch_attribute(attributes.normals.data(), id, drawn, kNoNormal));
+    auto* const plane = reinterpret_cast<float*>(row.normal + x);
+    if constexpr (kFull) {
+      if (row.stream_normals == ResolveRow::Stream::kVector) {
+        stream_aligned(plane, code);
+      } else if (row.stream_normals == ResolveRow::Stream::k16) {
+        stream(plane, code);
       } else {
-        store_masked(planes[c], lanes, a[c]);
+        store(plane, code);
       }
+    } else {
+      store_masked(plane, lanes, code);
     }
   }
   if (row.material != nullptr) {
-    store_u16_first(row.material + x, select(drawn, bitcast_i(a[3]), splat_i(0xFFFF)),
+    store_u16_first(row.material + x,
+                    fetch_attribute(attributes.materials.data(), id, drawn, kNoMaterial),
                     kFull ? kLanes : count);
   }
 }
@@ -616,13 +609,11 @@ inline void resolve_tile(const TileView* view, const RasterTargets& targets,
     // Row pointers in a local: the stores may alias `out`'s fields, which GCC would reload.
     const std::size_t dst = static_cast<std::size_t>(y) * width;
     const auto plane = [dst](auto* p) { return p != nullptr ? p + dst : nullptr; };
-    ResolveRow row{plane(out.depth),    plane(out.normal_x), plane(out.normal_y),
-                   plane(out.normal_z), plane(out.material), ResolveRow::Stream::kNo};
-    if (row.normal_x != nullptr) {
+    ResolveRow row{plane(out.depth), plane(out.normal), plane(out.material),
+                   ResolveRow::Stream::kNo};
+    if (row.normal != nullptr) {
       // x0 is a multiple of kLanes, so every group of the row shares its first one's alignment.
-      const auto bits = reinterpret_cast<std::uintptr_t>(row.normal_x + x0) |
-                        reinterpret_cast<std::uintptr_t>(row.normal_y + x0) |
-                        reinterpret_cast<std::uintptr_t>(row.normal_z + x0);
+      const auto bits = reinterpret_cast<std::uintptr_t>(row.normal + x0);
       row.stream_normals = (bits & (sizeof(vfloat) - 1)) == 0 ? ResolveRow::Stream::kVector
                            : (bits & 15) == 0                 ? ResolveRow::Stream::k16
                                                               : ResolveRow::Stream::kNo;
@@ -695,14 +686,7 @@ inline void reduced_pixel(const Rows& rows, const FlatAttributes& attributes,
   }
   const bool found = nearest < __builtin_inff();
   out.depth[o] = found ? nearest : 0.0f;
-  if (out.normal_x != nullptr) {
-    const float* record = found ? attributes.records.data() +
-                                      FlatAttributes::kRecord * static_cast<std::size_t>(chosen)
-                                : nullptr;
-    out.normal_x[o] = found ? record[0] : 0.0f;
-    out.normal_y[o] = found ? record[1] : 0.0f;
-    out.normal_z[o] = found ? record[2] : 0.0f;
-  }
+  if (out.normal != nullptr) out.normal[o] = found ? attributes.normals[chosen] : kNoNormal;
 }
 
 // kLanes reduced pixels from x0 of an aligned row. kFactor · kLanes divides the tile size, so
@@ -756,12 +740,9 @@ inline void reduced_group(const Rows& rows, const FlatAttributes& attributes,
   }
   const vmask found = nearest < infinity;
   store(out.depth + o, select(found, nearest, zero));
-  if (out.normal_x != nullptr) {
-    vfloat a[4];
-    fetch_attributes(attributes, chosen, found, a);  // one broadcast record where all agree
-    store(out.normal_x + o, a[0]);
-    store(out.normal_y + o, a[1]);
-    store(out.normal_z + o, a[2]);
+  if (out.normal != nullptr) {
+    store_i(reinterpret_cast<std::int32_t*>(out.normal + o),
+            fetch_attribute(attributes.normals.data(), chosen, found, kNoNormal));
   }
 }
 
@@ -807,9 +788,7 @@ inline void reduce_tile(const TileView* view, const float* resolved_depth, int w
       const std::size_t row = static_cast<std::size_t>(y) * static_cast<std::size_t>(out.width);
       for (int x = x_begin; x < x_end; ++x) {
         out.depth[row + x] = 0.0f;
-        if (out.normal_x != nullptr) {
-          out.normal_x[row + x] = out.normal_y[row + x] = out.normal_z[row + x] = 0.0f;
-        }
+        if (out.normal != nullptr) out.normal[row + x] = kNoNormal;
       }
       continue;
     }
@@ -828,15 +807,16 @@ inline void reduce_tile(const TileView* view, const float* resolved_depth, int w
 // streamed and only depth would be fetched, it measured 4% slower (benchmarks/NOTES.md).
 class OutputPrefetch {
  public:
-  void add(const float* first_row, std::size_t stride, int rows, int row_floats) {
-    if (regions_ == kMaxRegions || rows <= 0 || row_floats <= 0) return;
+  // `stride` and `row_values` count 4-byte values (floats or normal codes).
+  void add(const void* first_row, std::size_t stride, int rows, int row_values) {
+    if (regions_ == kMaxRegions || rows <= 0 || row_values <= 0) return;
     Region& r = region_[regions_++];
     const auto begin = reinterpret_cast<std::uintptr_t>(first_row);
-    const auto end = begin + static_cast<std::uintptr_t>(row_floats) * sizeof(float);
+    const auto end = begin + static_cast<std::uintptr_t>(row_values) * 4;
     r.first = reinterpret_cast<const char*>(begin & ~std::uintptr_t{63});
     r.lines =
         static_cast<int>(((end + 63) & ~std::uintptr_t{63}) - (begin & ~std::uintptr_t{63})) / 64;
-    r.stride = stride * sizeof(float);
+    r.stride = stride * 4;
     r.rows = rows;
   }
   // Fetches the next `count` lines.
@@ -860,7 +840,7 @@ class OutputPrefetch {
     std::size_t stride = 0;  // bytes
     int rows = 0, lines = 0;
   };
-  static constexpr int kMaxRegions = 5;
+  static constexpr int kMaxRegions = 3;  // depth, reduced depth and normals
   Region region_[kMaxRegions];
   int regions_ = 0, region_index_ = 0, row_ = 0, line_ = 0;
 };
@@ -882,11 +862,7 @@ inline OutputPrefetch output_prefetch(const RasterTargets& targets, const Resolv
   const int rrows = (ry + per_tile < r.height ? ry + per_tile : r.height) - ry;
   const std::size_t at = static_cast<std::size_t>(ry) * r.width + rx;
   p.add(r.depth + at, static_cast<std::size_t>(r.width), rrows, rcols);
-  if (r.normal_x != nullptr) {
-    p.add(r.normal_x + at, static_cast<std::size_t>(r.width), rrows, rcols);
-    p.add(r.normal_y + at, static_cast<std::size_t>(r.width), rrows, rcols);
-    p.add(r.normal_z + at, static_cast<std::size_t>(r.width), rrows, rcols);
-  }
+  if (r.normal != nullptr) p.add(r.normal + at, static_cast<std::size_t>(r.width), rrows, rcols);
   return p;
 }
 

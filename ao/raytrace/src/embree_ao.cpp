@@ -395,8 +395,7 @@ Status EmbreeAo::compute(const Scene& scene, const Camera& camera, const GBuffer
         surface.position = rays.eye + direction * surface.eye_distance;
         glm::dvec3 normal(0.0);
         if (has_normals) {
-          normal = rays.rotation * glm::dvec3(gbuffer.normal_x[pixel], gbuffer.normal_y[pixel],
-                                              gbuffer.normal_z[pixel]);
+          normal = rays.rotation * glm::dvec3(decode_normal(gbuffer.normal[pixel]));
         }
         const double length = glm::length(normal);
         surface.normal = length > 0.0 ? normal / length : -direction;

@@ -15,6 +15,25 @@ namespace softao {
 
 inline constexpr std::uint16_t kNoMaterial = 0xFFFF;  // material id of background pixels
 
+// Normal codes. The G-buffer keeps each pixel's unit normal in 4 bytes: its octahedral projection
+// (Cigolle et al. 2014, "oct32"), u and v as signed 16-bit fixed point. Decoding takes a few
+// operations, and the decoded normal is within 1e-4 rad of the exact one (6.4e-5 the worst of
+// 200k random normals, tests/test_raster.cpp). Three float planes, 12 bytes a pixel, cost the
+// resolve 0.7 ms more of streaming stores on sponza at 1080p (benchmarks/NOTES.md). Background
+// pixels hold kNoNormal, which decodes to (0, 0, 0).
+inline constexpr std::uint32_t kNoNormal = 0x80008000u;
+
+// The code of unit normal n, exactly as the rasterizer stores it. A zero or non-finite n gives the
+// code of (0, 0, 1); the result is never kNoNormal.
+std::uint32_t encode_normal(const glm::vec3& n);
+
+// The unit normal of `code`, exactly as the AO and shading passes decode it; (0, 0, 0) for
+// kNoNormal.
+glm::vec3 decode_normal(std::uint32_t code);
+
+// decode_normal of codes[0, count), written interleaved to xyz[0, 3 * count).
+void decode_normals(const std::uint32_t* codes, std::size_t count, float* xyz);
+
 // Allocator of the G-buffer planes: 64-byte (cache-line) aligned storage, so a row segment that
 // starts on a multiple of 16 floats starts a cache line. The resolve writes normals with
 // non-temporal stores, which cost least in whole lines; std::allocator gives only 16 bytes.
@@ -58,15 +77,16 @@ struct GBuffer {
   int height = 0;
   // Positive linear view depth (distance along -Z); 0 for background pixels.
   Plane<float> depth;
-  // View-space unit face normal, planar x / y / z; (0,0,0) for background. Empty unless resolved.
-  Plane<float> normal_x, normal_y, normal_z;
+  // View-space unit face normal as a normal code (see kNoNormal above); kNoNormal for background.
+  // Empty unless resolved.
+  Plane<std::uint32_t> normal;
   // Material index per pixel, kNoMaterial for background. Empty unless resolved.
   Plane<std::uint16_t> material;
   // Fragments per pixel (saturating at 65535). Empty unless requested.
   Plane<std::uint16_t> fragments;
 
   std::size_t pixel_count() const { return static_cast<std::size_t>(width) * height; }
-  bool has_normals() const { return normal_x.size() == pixel_count() && pixel_count() > 0; }
+  bool has_normals() const { return normal.size() == pixel_count() && pixel_count() > 0; }
 };
 
 // Projection constants the AO passes need to reconstruct view-space positions:
@@ -107,8 +127,8 @@ bool reduced_block_table(int full_extent, int reduced_extent, int factor, std::v
 // emptied). Buffers keep their storage from frame to frame.
 void resize_gbuffer(int width, int height, const GBufferChannels& channels, GBuffer& g);
 
-// Sizes `reduced` for the reduction of a width × height image by `factor`: depth, and the three
-// normal planes when `with_normals` (cleared otherwise); no materials or fragments.
+// Sizes `reduced` for the reduction of a width × height image by `factor`: depth, and the normal
+// plane when `with_normals` (cleared otherwise); no materials or fragments.
 void resize_reduced_gbuffer(int width, int height, int factor, bool with_normals, GBuffer& reduced);
 
 }  // namespace softao
