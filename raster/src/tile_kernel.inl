@@ -533,8 +533,9 @@ template <bool kCountFragments>
 inline vint fetch_attribute(const std::uint32_t* plane, vint id, vmask drawn, std::uint32_t fill) {
   const auto* values = reinterpret_cast<const std::int32_t*>(plane);
   const std::int32_t first = first_lane(id);
-  if (all(drawn & (id == splat_i(first))))
+  if (all(drawn & (id == splat_i(first)))) {
     return splat_i(values[static_cast<std::uint32_t>(first)]);
+  }
   const vint background = splat_i(static_cast<std::int32_t>(fill));
   if (!any(drawn)) return background;
   return select(drawn, gather_i(values, id, drawn), background);
@@ -547,10 +548,11 @@ struct ResolveRow {
   std::uint16_t* material;
   // Normal codes, which the next reader takes once, in order (the AO pass, at the centre pixel),
   // go out with non-temporal stores where the row's groups start 16-byte aligned, which skips the
-  // read-for-ownership (then 24 MB of float normals at 1080p: -30% raster time, NOTES). Depth is
-  // never streamed (HBAO gathers it at random right after), nor are the reduced planes (their tile
-  // rows are two lines; streaming them measured slower). Rows aligned to a whole vector (any width
-  // that is a multiple of 16, since the planes start on a cache line) take one store per vector.
+  // read-for-ownership (-30% raster time on sponza at 1080p when they were 24 MB of floats, NOTES).
+  // Depth is never streamed (HBAO gathers it at random right after), nor are the reduced planes
+  // (their tile rows are two lines; streaming them measured slower). Rows aligned to a whole vector
+  // (any width that is a multiple of 16, since the planes start on a cache line) take one store per
+  // vector.
   enum class Stream { kNo, k16, kVector } stream_normals;
 };
 
