@@ -20,7 +20,13 @@ add_library(softao_raster
   src/normal_code.cpp
   src/image_io.cpp
   src/rasterizer.cpp
-  src/setup.cpp
+  # Each kernel's scalar build comes before its AVX builds. Should a kernel instantiate a shared
+  # template out of line (std::vector growth, glm), every build emits a COMDAT copy and the
+  # linker keeps the first, so the scalar path never runs an AVX copy. (None does today: `nm`
+  # lists only the kernels' own namespaced functions as weak symbols.)
+  src/setup_scalar.cpp
+  src/setup_avx2.cpp
+  src/setup_avx512.cpp
   src/tile_kernel_scalar.cpp
   src/tile_kernel_avx2.cpp
   src/tile_kernel_avx512.cpp

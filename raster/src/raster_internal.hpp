@@ -198,7 +198,13 @@ inline std::uint16_t nearest_first_key(std::uint32_t depth_bound_bits) {
 
 // Kernel entry points, one set per instruction set (tile_kernel_scalar.cpp, _avx2.cpp and
 // _avx512.cpp, the last with two pixel rows per 16-lane vector).
+struct SetupFrame;  // setup.hpp
+
 struct Kernels {
+  // Sets up triangles [first, first + count) of the frame's global order into `chunk` and bins
+  // them (setup.hpp).
+  void (*setup_and_bin_chunk)(const SetupFrame& frame, std::size_t first, std::size_t count,
+                              Chunk& chunk);
   // Transforms positions [begin, end) (AoS float3, mesh space) by the 3×4 row-major view×world
   // matrix and writes vertices [out_begin, out_begin + count) of `out`.
   void (*transform)(const float* positions, std::size_t count, const float* matrix,

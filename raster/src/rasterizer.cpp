@@ -349,7 +349,8 @@ Status Rasterizer::render(const Scene& scene, const Camera& camera, int width, i
   im.chunks.resize(chunk_count);
   im.context.pool().parallel_for(chunk_count, [&](std::size_t c, int) {
     const std::size_t first = c * kChunkTriangles;
-    setup_and_bin_chunk(frame, first, std::min(kChunkTriangles, triangles - first), im.chunks[c]);
+    im.kernels.setup_and_bin_chunk(frame, first, std::min(kChunkTriangles, triangles - first),
+                                   im.chunks[c]);
   });
   for (const Chunk& c : im.chunks) {
     if (c.bad_mesh == nullptr) continue;

@@ -29,8 +29,19 @@ struct SetupFrame {
   bool attributes = true;
 };
 
-// Sets up triangles [first, first + count) of the global order into `chunk` and bins them.
+// Sets up triangles [first, first + count) of the global order into `chunk` and bins them. One
+// build per instruction set (setup_kernel.inl), reached through Kernels::setup_and_bin_chunk.
+namespace scalar {
 void setup_and_bin_chunk(const SetupFrame& frame, std::size_t first, std::size_t count,
                          Chunk& chunk);
+}  // namespace scalar
+namespace avx2 {
+void setup_and_bin_chunk(const SetupFrame& frame, std::size_t first, std::size_t count,
+                         Chunk& chunk);
+}  // namespace avx2
+namespace avx512 {
+void setup_and_bin_chunk(const SetupFrame& frame, std::size_t first, std::size_t count,
+                         Chunk& chunk);
+}  // namespace avx512
 
 }  // namespace softao::raster

@@ -5,6 +5,7 @@
 #include <vector>
 
 #include "raster_internal.hpp"
+#include "setup.hpp"
 #include "simd_scalar.hpp"
 
 namespace softao::raster {
@@ -14,9 +15,9 @@ using namespace softao::simd_scalar;
 }  // namespace scalar
 
 const Kernels& scalar_kernels() {
-  static const Kernels kernels{&scalar::transform_vertices, &scalar::face_attributes,
-                               &scalar::raster_tile<false>, &scalar::raster_tile<true>,
-                               &scalar::resolve_reduced_row};
+  static const Kernels kernels{&scalar::setup_and_bin_chunk, &scalar::transform_vertices,
+                               &scalar::face_attributes,     &scalar::raster_tile<false>,
+                               &scalar::raster_tile<true>,   &scalar::resolve_reduced_row};
   return kernels;
 }
 

@@ -1,16 +1,12 @@
 // softao — triangle setup: culling, clipping (near plane always, guard band only when a vertex
 // would overflow fixed point), snapping, edge functions, depth plane, and binning into tiles.
-#include "setup.hpp"
-
-#if defined(__SSE2__)
-#include <emmintrin.h>
-#endif
-
-#include <algorithm>
-#include <bit>
-#include <cmath>
-
-namespace softao::raster {
+//
+// Scalar code (integer edge functions, double depth planes) compiled once per instruction set:
+// included inside namespace softao::raster::<isa> by setup_scalar.cpp, setup_avx2.cpp and
+// setup_avx512.cpp, whose flags let the compiler use three-operand VEX forms, pminsd/pmaxsd and
+// its own vectorization of neighbouring operations (6% fewer instructions with AVX2, bin stage
+// -0.4 ms on sponza: benchmarks/NOTES.md). Every path rounds alike (IEEE double, no
+// contraction), so all give the same setups.
 
 namespace {
 
@@ -501,5 +497,3 @@ void setup_and_bin_chunk(const SetupFrame& frame, std::size_t first, std::size_t
   _mm_sfence();  // the streamed setups are visible before the tile stage reads them
 #endif
 }
-
-}  // namespace softao::raster
