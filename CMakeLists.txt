@@ -1,6 +1,9 @@
 cmake_minimum_required(VERSION 3.25)
-project(softao VERSION 0.1.0 LANGUAGES CXX
+project(softao VERSION 0.2.0 LANGUAGES CXX
         DESCRIPTION "CPU tile rasterizer with screen-space and ray-traced ambient occlusion")
+# Before 1.0 a minor version may change the API and ABI (0.2: GBuffer's normals became 32-bit
+# codes), so the libraries' SONAME and the package's version compatibility follow major.minor.
+set(SOFTAO_SOVERSION ${PROJECT_VERSION_MAJOR}.${PROJECT_VERSION_MINOR})
 
 if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
   set(CMAKE_BUILD_TYPE Release CACHE STRING "Build type" FORCE)

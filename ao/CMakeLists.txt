@@ -27,7 +27,7 @@ add_library(softao_ao
 )
 add_library(softao::ao ALIAS softao_ao)
 set_target_properties(softao_ao PROPERTIES OUTPUT_NAME softao_ao EXPORT_NAME ao
-  VERSION ${PROJECT_VERSION} SOVERSION ${PROJECT_VERSION_MAJOR})
+  VERSION ${PROJECT_VERSION} SOVERSION ${SOFTAO_SOVERSION})
 target_include_directories(softao_ao
   PUBLIC $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include> $<INSTALL_INTERFACE:include>
   PRIVATE src)

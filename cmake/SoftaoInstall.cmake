@@ -11,6 +11,6 @@ install(EXPORT softaoTargets NAMESPACE softao:: DESTINATION ${CMAKE_INSTALL_LIBD
 configure_package_config_file(cmake/softaoConfig.cmake.in
   ${CMAKE_CURRENT_BINARY_DIR}/softaoConfig.cmake INSTALL_DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/softao)
 write_basic_package_version_file(${CMAKE_CURRENT_BINARY_DIR}/softaoConfigVersion.cmake
-  COMPATIBILITY SameMajorVersion)
+  COMPATIBILITY SameMinorVersion)  # see SOFTAO_SOVERSION: 0.x minor versions may break the API
 install(FILES ${CMAKE_CURRENT_BINARY_DIR}/softaoConfig.cmake ${CMAKE_CURRENT_BINARY_DIR}/softaoConfigVersion.cmake
   DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/softao)

@@ -36,7 +36,7 @@ add_library(softao_raster
 )
 add_library(softao::raster ALIAS softao_raster)
 set_target_properties(softao_raster PROPERTIES OUTPUT_NAME softao_raster EXPORT_NAME raster
-  VERSION ${PROJECT_VERSION} SOVERSION ${PROJECT_VERSION_MAJOR})
+  VERSION ${PROJECT_VERSION} SOVERSION ${SOFTAO_SOVERSION})
 target_include_directories(softao_raster
   PUBLIC $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include> $<INSTALL_INTERFACE:include>
   PRIVATE src)

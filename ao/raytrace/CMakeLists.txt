@@ -5,7 +5,7 @@ add_library(softao_raytrace
 )
 add_library(softao::raytrace ALIAS softao_raytrace)
 set_target_properties(softao_raytrace PROPERTIES OUTPUT_NAME softao_raytrace EXPORT_NAME raytrace
-  VERSION ${PROJECT_VERSION} SOVERSION ${PROJECT_VERSION_MAJOR})
+  VERSION ${PROJECT_VERSION} SOVERSION ${SOFTAO_SOVERSION})
 target_include_directories(softao_raytrace
   PUBLIC $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include> $<INSTALL_INTERFACE:include>
   PRIVATE src)
