@@ -1,5 +1,5 @@
 // softao — rasterizer internals shared by the orchestration (rasterizer.cpp), triangle setup and
-// binning (setup.cpp) and the per-ISA kernels (tile_kernel_*.cpp).
+// binning (setup_kernel.inl) and the per-ISA kernels (tile_kernel_*.cpp).
 #pragma once
 #include <cstddef>
 #include <cstdint>
@@ -76,18 +76,19 @@ struct VertexBuffer {
 };
 
 // Everything the tile kernel needs of one (piece of a) triangle.
-struct alignas(16) TriangleSetup {  // 16-aligned for the streaming stores of setup.cpp; 96 bytes
-  std::int64_t edge_origin[3];      // edge function + fill-rule bias at pixel (0, 0)'s centre
-  std::int32_t step_x[3];           // edge change per pixel in x, in units of kSubpixel
-  std::int32_t step_y[3];           // ... in y
-  double depth_origin;              // 1/w at pixel (0, 0)'s centre (plane equation, extrapolated)
-  double depth_dx, depth_dy;        // 1/w change per pixel
+// 16-aligned for the streaming stores of setup_kernel.inl; 96 bytes.
+struct alignas(16) TriangleSetup {
+  std::int64_t edge_origin[3];  // edge function + fill-rule bias at pixel (0, 0)'s centre
+  std::int32_t step_x[3];       // edge change per pixel in x, in units of kSubpixel
+  std::int32_t step_y[3];       // ... in y
+  double depth_origin;          // 1/w at pixel (0, 0)'s centre (plane equation, extrapolated)
+  double depth_dx, depth_dy;    // 1/w change per pixel
   std::int32_t min_x, min_y, max_x, max_y;  // pixel bounding box, clamped to the image
   // The tile kernel draws the piece as this many 8-pixel spans side by side per row (its snapped
   // x extent is under 8 · spans pixels), or in 8×8 blocks when 0 (kMaxSpans).
   std::uint8_t spans;
-  // Upper bound of every 1/w the kernels compute for the piece (setup.cpp's depth_bound): the
-  // hierarchical-Z test of a whole piece needs no plane evaluation.
+  // Upper bound of every 1/w the kernels compute for the piece (setup_kernel.inl's depth_bound):
+  // the hierarchical-Z test of a whole piece needs no plane evaluation.
   float depth_bound;
 };
 static_assert(sizeof(TriangleSetup) == 96, "two cache lines; a new field would add a third");
