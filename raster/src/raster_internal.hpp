@@ -93,8 +93,8 @@ struct alignas(16) TriangleSetup {
 };
 static_assert(sizeof(TriangleSetup) == 96, "two cache lines; a new field would add a third");
 
-// What a binned piece's attribute record is computed from (Kernels::face_attributes): its
-// triangle's vertices in the frame's VertexBuffer (fewer than 2^31 of them) and its material.
+// What a binned piece's attributes (FlatAttributes) are computed from (Kernels::face_attributes):
+// its triangle's vertices in the frame's VertexBuffer (fewer than 2^31 of them) and its material.
 struct FaceSource {
   std::uint32_t vertex[3];
   std::uint32_t material;

@@ -548,7 +548,8 @@ struct ResolveRow {
   std::uint16_t* material;
   // Normal codes, which the next reader takes once, in order (the AO pass, at the centre pixel),
   // go out with non-temporal stores where the row's groups start 16-byte aligned, which skips the
-  // read-for-ownership (-30% raster time on sponza at 1080p when they were 24 MB of floats, NOTES).
+  // read-for-ownership (-30% raster time on sponza at 1080p when they were 24 MB of floats; plain
+  // stores of the 8 MB of codes still cost 1.6-2.9 ms of raster, NOTES).
   // Depth is never streamed (HBAO gathers it at random right after), nor are the reduced planes
   // (their tile rows are two lines; streaming them measured slower). Rows aligned to a whole vector
   // (any width that is a multiple of 16, since the planes start on a cache line) take one store per
