@@ -177,12 +177,20 @@ struct ResolveOutputs {
   bool keep_visibility = true;
 };
 
+// A chunk's bin for one tile: entries [begin, end) of its bin_items.
+struct TileBin {
+  std::uint32_t chunk, begin, end;
+};
+
 // One worker's tile-sized raster scratch (see raster_tile).
 struct alignas(64) TileScratch {
   float inv_w[kTileSize * kTileSize];
   std::uint32_t ids[kTileSize * kTileSize];
   // The tile's pieces in raster order (order_tile_pieces): key << 48 | chunk << 16 | local.
-  std::vector<std::uint64_t> order, order_swap;
+  std::vector<std::uint64_t> order, order_swap;  // sized for the largest tile so far
+  // The tile's non-empty chunk bins (tile_load): [0, bin_count) of bins.
+  std::vector<TileBin> bins;
+  std::size_t bin_count = 0;
   // Piece–tile pairs this worker drew or skipped, and those the hierarchical Z hid whole.
   std::uint64_t pieces = 0, pieces_hidden = 0;
   std::uint64_t tiles_nearest_first = 0;  // tiles this worker sorted (order_tile_pieces)

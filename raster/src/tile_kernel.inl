@@ -884,60 +884,99 @@ inline constexpr std::uint64_t kNearestFirstArea = 2 * kTileSize * kTileSize;
 // little, while sorting costs the same per piece and fetches the setups out of address order.
 inline constexpr std::uint64_t kNearestFirstMeanArea = 16;
 
-// How many pieces tile `tile` holds over all chunks, and their summed box area.
+// How many pieces tile `tile` holds over all chunks, and their summed box area. The chunks whose
+// bin for the tile is not empty go to scratch.bins, and the first line of each bin is fetched
+// while the rest are looked up: order_tile_pieces reads them next, one short run per chunk, in
+// no order a hardware prefetcher follows.
 struct TileLoad {
   std::size_t pieces = 0;
   std::uint64_t area = 0;
 };
-inline TileLoad tile_load(const std::vector<Chunk>& chunks, int tx, int ty, int tile) {
+inline TileLoad tile_load(const std::vector<Chunk>& chunks, int tx, int ty, int tile,
+                          TileScratch& scratch) {
   TileLoad load;
-  for (const Chunk& chunk : chunks) {
+  if (scratch.bins.size() < chunks.size()) scratch.bins.resize(chunks.size());
+  TileBin* bins = scratch.bins.data();
+  std::size_t count = 0;
+  for (std::size_t c = 0; c < chunks.size(); ++c) {
+    const Chunk& chunk = chunks[c];
     // A chunk's triangles are neighbours in submission order, mostly near each other on screen:
     // its tile box skips it without touching its per-tile arrays (scattered over 2 KB each).
     if (chunk.misses_tile(tx, ty)) continue;
-    load.pieces += chunk.bin_start[tile + 1] - chunk.bin_start[tile];
+    const std::uint32_t begin = chunk.bin_start[tile], end = chunk.bin_start[tile + 1];
+    if (begin == end) continue;
+    __builtin_prefetch(chunk.bin_items.data() + begin);
+    bins[count++] = {static_cast<std::uint32_t>(c), begin, end};
+    load.pieces += end - begin;
     load.area += chunk.bin_area[tile];
   }
+  scratch.bin_count = count;
   return load;
 }
 
-// The tile's `count` pieces from every chunk's bin into scratch.order, each as key << 48 |
+// The tile's `count` pieces from its bins (tile_load) into scratch.order, each as key << 48 |
 // chunk << 16 | local, in submission order or, with `nearest_first`, sorted by their order keys
-// (nearest_first_key, carried in the bin items) with ties in submission order: a stable
-// two-pass radix sort on the 16-bit key. Visibility does not depend on the order (the strict
-// `>` keeps the largest 1/w), except which of two pieces wins an exact tie, and the order is a
-// function of the tile's pieces alone, so it is the same for any thread count.
-inline void order_tile_pieces(const std::vector<Chunk>& chunks, int tx, int ty, int tile,
-                              std::size_t count, bool nearest_first, TileScratch& scratch) {
-  scratch.order.resize(count);
-  std::uint64_t* in = scratch.order.data();
-  std::uint32_t low[257], high[257];
-  if (nearest_first) {
-    for (int d = 0; d < 257; ++d) low[d] = high[d] = 0;
+// (nearest_first_key, carried in the bin items) with ties in submission order. Visibility does
+// not depend on the order (the strict `>` keeps the largest 1/w), except which of two pieces
+// wins an exact tie, and the order is a function of the tile's pieces alone, so it is the same
+// for any thread count.
+// The sort is a stable counting sort on the key's offset from the tile's smallest key: one pass
+// when the tile's keys span under kOnePassKeys values (sponza 1080p: every sorted tile), two
+// 8-bit passes otherwise. Both give the order a full 16-bit radix sort gives. One pass instead
+// of two, and no histogram increments in the gather loop: sponza's gather and sort went from
+// 7.3M to 5.1M instructions a frame and from 22k to 9k mispredicted branches (AVX2, callgrind).
+inline constexpr std::uint32_t kOnePassKeys = 1024;
+
+inline void order_tile_pieces(const std::vector<Chunk>& chunks, std::size_t count,
+                              bool nearest_first, TileScratch& scratch) {
+  // Grown, never shrunk: resize zero-fills whatever it adds, which every larger tile paid again.
+  if (scratch.order.size() < count) {
+    scratch.order.resize(count);
+    scratch.order_swap.resize(count);
   }
+  std::uint64_t* in = scratch.order.data();
+  std::uint32_t low_key = 0xFFFFu, high_key = 0;
   std::size_t n = 0;
-  for (std::size_t c = 0; c < chunks.size(); ++c) {
-    const Chunk& chunk = chunks[c];
-    if (chunk.misses_tile(tx, ty)) continue;
-    const std::uint32_t end = chunk.bin_start[tile + 1];
-    for (std::uint32_t k = chunk.bin_start[tile]; k < end; ++k) {
-      const std::uint32_t item = chunk.bin_items[k];  // key << 16 | local
-      if (nearest_first) {
-        ++low[((item >> 16) & 0xFF) + 1];
-        ++high[(item >> 24) + 1];
-      }
-      in[n++] = (std::uint64_t{item >> 16} << 48) | (std::uint64_t{c} << 16) | (item & 0xFFFF);
+  for (std::size_t b = 0; b < scratch.bin_count; ++b) {
+    const TileBin bin = scratch.bins[b];
+    const std::uint32_t* items = chunks[bin.chunk].bin_items.data();
+    const std::uint64_t chunk_bits = std::uint64_t{bin.chunk} << 16;
+    for (std::uint32_t k = bin.begin; k < bin.end; ++k) {
+      const std::uint32_t item = items[k];  // key << 16 | local
+      const std::uint32_t key = item >> 16;
+      low_key = key < low_key ? key : low_key;
+      high_key = key > high_key ? key : high_key;
+      in[n++] = (std::uint64_t{key} << 48) | chunk_bits | (item & 0xFFFF);
     }
   }
   if (!nearest_first) return;
+  std::uint64_t* out = scratch.order_swap.data();
+  const std::uint32_t span = high_key - low_key + 1;  // >= 1: count >= 2 when sorting
+  const auto offset = [low_key](std::uint64_t entry) {
+    return static_cast<std::uint32_t>(entry >> 48) - low_key;
+  };
+  if (span <= kOnePassKeys) {
+    std::uint32_t start[kOnePassKeys + 1];
+    for (std::uint32_t d = 0; d <= span; ++d) start[d] = 0;
+    for (std::size_t i = 0; i < count; ++i) ++start[offset(in[i]) + 1];
+    for (std::uint32_t d = 0; d < span; ++d) start[d + 1] += start[d];
+    for (std::size_t i = 0; i < count; ++i) out[start[offset(in[i])]++] = in[i];
+    std::swap(scratch.order, scratch.order_swap);
+    return;
+  }
+  std::uint32_t low[257], high[257];
+  for (int d = 0; d < 257; ++d) low[d] = high[d] = 0;
+  for (std::size_t i = 0; i < count; ++i) {
+    const std::uint32_t o = offset(in[i]);
+    ++low[(o & 0xFF) + 1];
+    ++high[(o >> 8) + 1];
+  }
   for (int d = 0; d < 256; ++d) {
     low[d + 1] += low[d];
     high[d + 1] += high[d];
   }
-  scratch.order_swap.resize(count);
-  std::uint64_t* out = scratch.order_swap.data();
-  for (std::size_t i = 0; i < count; ++i) out[low[(in[i] >> 48) & 0xFF]++] = in[i];
-  for (std::size_t i = 0; i < count; ++i) in[high[out[i] >> 56]++] = out[i];
+  for (std::size_t i = 0; i < count; ++i) out[low[offset(in[i]) & 0xFF]++] = in[i];
+  for (std::size_t i = 0; i < count; ++i) in[high[offset(out[i]) >> 8]++] = out[i];
 }
 
 inline const TriangleSetup& piece_setup(const std::vector<Chunk>& chunks, std::uint64_t entry) {
@@ -953,7 +992,7 @@ inline void raster_tile(const std::vector<Chunk>& chunks, int tx, int ty, Raster
                         const ResolveOutputs& out) {
   const int tile = ty * targets.tiles_x + tx;
   const int tile_x0 = tx * kTileSize, tile_y0 = ty * kTileSize;
-  const TileLoad work = tile_load(chunks, tx, ty, tile);
+  const TileLoad work = tile_load(chunks, tx, ty, tile, scratch);
   const std::size_t count = work.pieces;
   targets.tile_written[tile] = count != 0 ? 1 : 0;
   if (count == 0) {  // empty tiles cost nothing but writing their background
@@ -996,7 +1035,7 @@ inline void raster_tile(const std::vector<Chunk>& chunks, int tx, int ty, Raster
   const bool nearest_first =
       count >= 2 && work.area > kNearestFirstArea && work.area >= kNearestFirstMeanArea * count;
   scratch.tiles_nearest_first += nearest_first ? 1 : 0;
-  order_tile_pieces(chunks, tx, ty, tile, count, nearest_first, scratch);
+  order_tile_pieces(chunks, count, nearest_first, scratch);
   const std::uint64_t* order = scratch.order.data();
   const std::uint64_t tile_blocks = image_blocks(tile_x0, tile_y0, targets.width, targets.height);
   // Setups are scattered over their chunks (96 bytes each, 25 MB on sponza), and the first load
