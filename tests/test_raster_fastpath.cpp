@@ -165,6 +165,49 @@ TEST_CASE("each tile draws its pieces nearest first, so ones hidden by a later p
   }
 }
 
+TEST_CASE("tiles whose pieces span many octaves of depth sort and stop like near ones",
+          "[raster][threads]") {
+  // Layers from 0.05 to 3000 units away (16 octaves of 1/w: over 1024 order keys in a tile, so
+  // the sort takes its two-pass path), submitted in shuffled order, each layer's triangles sized
+  // by their distance so every layer covers the view alike, and a screen-filling plane among
+  // them. Drawn nearest first, each tile stops once the plane covers it; a mis-sorted tile would
+  // stop before a nearer piece. The buffers must equal those of the counting kernel, which draws
+  // everything in submission order.
+  std::mt19937 rng(23);
+  std::uniform_real_distribution<float> u(-1.0f, 1.0f);
+  std::vector<float> depths;
+  for (int layer = 0; layer < 48; ++layer) {
+    depths.push_back(0.05f * std::pow(3000.0f / 0.05f, static_cast<float>(layer) / 47.0f));
+  }
+  depths.push_back(-20.0f);  // a screen-filling plane 20 units away, behind the nearer layers
+  std::shuffle(depths.begin(), depths.end(), rng);
+  Soup soup;
+  for (float d : depths) {
+    if (d < 0.0f) {
+      soup.add({-400, -400, d}, {400, -400, d}, {0, 400, d});
+      continue;
+    }
+    for (int t = 0; t < 40; ++t) {
+      const glm::vec3 c(u(rng) * d, u(rng) * 0.7f * d, -d * (1.0f + 0.05f * u(rng)));
+      const float s = 0.4f * d;
+      soup.add(c + glm::vec3(u(rng), u(rng), 0.1f * u(rng)) * s,
+               c + glm::vec3(u(rng), u(rng), 0.1f * u(rng)) * s,
+               c + glm::vec3(u(rng), u(rng), 0.1f * u(rng)) * s);
+    }
+  }
+  const Camera cam = origin_camera(0.01, 5000.0, 90.0);
+  const GBuffer reference = render(soup.scene, cam, 200, 131, 1, SimdRequest::kScalar, true);
+  for (SimdRequest simd : test::available_simd()) {
+    for (int threads : {1, 2, 7}) {
+      INFO("simd " << static_cast<int>(simd) << " threads " << threads);
+      RasterStats stats;
+      require_identical(render(soup.scene, cam, 200, 131, threads, simd, false, &stats), reference);
+      REQUIRE(stats.tiles_nearest_first > 0);
+      REQUIRE(stats.tile_pieces_hidden > stats.tile_pieces / 4);
+    }
+  }
+}
+
 TEST_CASE("tiles whose pieces barely overlap keep submission order", "[raster]") {
   // A sparse grid of small triangles, each tile's boxes covering a fraction of it: sorting them
   // would cost more than it could hide, so no tile sorts, and the buffers are those of the
