@@ -75,23 +75,27 @@ struct VertexBuffer {
   void resize(std::size_t n);
 };
 
-// Everything the tile kernel needs of one (piece of a) triangle.
-// 16-aligned for the streaming stores of setup_kernel.inl; 96 bytes.
-struct alignas(16) TriangleSetup {
-  std::int64_t edge_origin[3];  // edge function + fill-rule bias at pixel (0, 0)'s centre
-  std::int32_t step_x[3];       // edge change per pixel in x, in units of kSubpixel
-  std::int32_t step_y[3];       // ... in y
-  double depth_origin;          // 1/w at pixel (0, 0)'s centre (plane equation, extrapolated)
-  double depth_dx, depth_dy;    // 1/w change per pixel
-  std::int32_t min_x, min_y, max_x, max_y;  // pixel bounding box, clamped to the image
-  // The tile kernel draws the piece as this many 8-pixel spans side by side per row (its snapped
-  // x extent is under 8 · spans pixels), or in 8×8 blocks when 0 (kMaxSpans).
-  std::uint8_t spans;
+// Everything the tile kernel needs of one (piece of a) triangle, in one cache line: 64-aligned
+// for setup_kernel.inl's streaming stores. The edge functions are not stored but derived from
+// the snapped vertices where a piece is drawn (piece_edges.inl): that costs ~45 instructions per
+// drawn piece-tile pair, against a second line per piece stored by setup and fetched by every
+// tile (96-byte setups before, benchmarks/NOTES.md, ninth session).
+struct alignas(64) TriangleSetup {
+  // Snapped vertices in sub-pixel units, ordered so the inside is on the positive side of each
+  // edge (edge e runs from vertex e to vertex e + 1).
+  std::int32_t x[3], y[3];
+  double depth_origin;        // 1/w at pixel (0, 0)'s centre (plane equation, extrapolated)
+  double depth_dx, depth_dy;  // 1/w change per pixel
+  // Pixel bounding box, clamped to the image (sides up to kMaxImageSide = 2^14 pixels).
+  std::int16_t min_x, min_y, max_x, max_y;
   // Upper bound of every 1/w the kernels compute for the piece (setup_kernel.inl's depth_bound):
   // the hierarchical-Z test of a whole piece needs no plane evaluation.
   float depth_bound;
+  // The tile kernel draws the piece as this many 8-pixel spans side by side per row (its snapped
+  // x extent is under 8 · spans pixels), or in 8×8 blocks when 0 (kMaxSpans).
+  std::uint8_t spans;
 };
-static_assert(sizeof(TriangleSetup) == 96, "two cache lines; a new field would add a third");
+static_assert(sizeof(TriangleSetup) == 64, "one cache line; a new field would add a second");
 
 // What a binned piece's attributes (FlatAttributes) are computed from (Kernels::face_attributes):
 // its triangle's vertices in the frame's VertexBuffer (fewer than 2^31 of them) and its material.

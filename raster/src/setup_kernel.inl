@@ -50,11 +50,11 @@ int clip_polygon(const ClipVertex* in, int n, ClipVertex* out, Distance distance
 }
 
 // A setup is read only by the tile stage, after every chunk is set up, and a frame's setups
-// (25 MB on sponza) are out of cache by then: non-temporal stores skip reading each line from
+// (7.7 MB on sponza) are out of cache by then: non-temporal stores skip reading each line from
 // memory before writing it.
 inline void store_streaming(TriangleSetup* destination, const TriangleSetup& setup) {
 #if defined(__SSE2__)
-  static_assert(sizeof(TriangleSetup) % 16 == 0);
+  static_assert(sizeof(TriangleSetup) % 16 == 0 && alignof(TriangleSetup) % 16 == 0);
   const auto* from = reinterpret_cast<const __m128i*>(&setup);
   auto* to = reinterpret_cast<__m128i*>(destination);
   for (std::size_t i = 0; i < sizeof(TriangleSetup) / 16; ++i) {
@@ -64,6 +64,8 @@ inline void store_streaming(TriangleSetup* destination, const TriangleSetup& set
   *destination = setup;
 #endif
 }
+
+#include "piece_edges.inl"
 
 // A triangle's three vertices in the frame's VertexBuffer.
 struct VertexIds {
@@ -257,18 +259,25 @@ class ChunkBuilder {
     // (see kGuardBandPixels), so nothing here can overflow.
     constexpr std::int32_t kHalf = kSubpixel / 2;
     TriangleSetup t;  // every field is assigned below
-    t.min_x = std::max(floor_div_subpixel(min_x - kHalf + kSubpixel - 1), 0);
-    t.min_y = std::max(floor_div_subpixel(min_y - kHalf + kSubpixel - 1), 0);
-    t.max_x = std::min(floor_div_subpixel(max_x - kHalf), last_x_);
-    t.max_y = std::min(floor_div_subpixel(max_y - kHalf), last_y_);
-    if (t.min_x > t.max_x || t.min_y > t.max_y) return false;
+    const std::int32_t box_x0 = std::max(floor_div_subpixel(min_x - kHalf + kSubpixel - 1), 0);
+    const std::int32_t box_y0 = std::max(floor_div_subpixel(min_y - kHalf + kSubpixel - 1), 0);
+    const std::int32_t box_x1 = std::min(floor_div_subpixel(max_x - kHalf), last_x_);
+    const std::int32_t box_y1 = std::min(floor_div_subpixel(max_y - kHalf), last_y_);
+    if (box_x0 > box_x1 || box_y0 > box_y1) return false;
+    // Inside the image now, whose sides are at most kMaxImageSide = 2^14: 16 bits suffice.
+    t.min_x = static_cast<std::int16_t>(box_x0);
+    t.min_y = static_cast<std::int16_t>(box_y0);
+    t.max_x = static_cast<std::int16_t>(box_x1);
+    t.max_y = static_cast<std::int16_t>(box_y1);
     // As many 8-pixel spans side by side as its snapped x extent needs, up to kMaxSpans.
     const std::int32_t spans = (max_x - min_x) / (kSpanPixels * kSubpixel) + 1;
     t.spans = static_cast<std::uint8_t>(spans <= kMaxSpans ? spans : 0);
-
-    edge(t, 0, v0, v1);
-    edge(t, 1, v1, v2);
-    edge(t, 2, v2, v0);
+    t.x[0] = v0.x;
+    t.x[1] = v1.x;
+    t.x[2] = v2.x;
+    t.y[0] = v0.y;
+    t.y[1] = v1.y;
+    t.y[2] = v2.y;
 
     // Depth plane of 1/w over pixel coordinates, from the snapped vertices.
     const double x0 = v0.x / double(kSubpixel), y0 = v0.y / double(kSubpixel);
@@ -301,9 +310,10 @@ class ChunkBuilder {
                     static_cast<std::size_t>(ty1 - ty0 + 1));
       std::uint32_t* out = pairs_ + pair_count_;
       const bool test_tiles = (tx1 - tx0) > 1 && (ty1 - ty0) > 1;
+      const PieceEdges edges = test_tiles ? piece_edges(t) : PieceEdges{};
       for (int ty = ty0; ty <= ty1; ++ty) {
         for (int tx = tx0; tx <= tx1; ++tx) {
-          if (test_tiles && !overlaps_tile(t, tx * kTileSize, ty * kTileSize)) continue;
+          if (test_tiles && !overlaps_tile(edges, tx * kTileSize, ty * kTileSize)) continue;
           *out++ = (static_cast<std::uint32_t>(ty * tiles_x_ + tx) << 16) | id;
           bin_area_[ty * tiles_x_ + tx] += tile_share;
           ++bin_count_[ty * tiles_x_ + tx];
@@ -357,24 +367,6 @@ class ChunkBuilder {
     return ab > c ? ab : c;
   }
 
-  // Edge e from a to b: steps and the edge function at pixel (0, 0)'s centre.
-  static void edge(TriangleSetup& t, int e, ScreenVertex a, ScreenVertex b) {
-    constexpr std::int64_t kHalf = kSubpixel / 2;
-    const std::int32_t dx = b.x - a.x, dy = b.y - a.y;
-    // Top-left rule (y down, inside positive): left edges go up (dy < 0), top edges go right
-    // (dy == 0, dx > 0), i.e. exactly when dy * 2^32 - dx < 0. Its sign bit gives the bias
-    // without a data-dependent branch: 0 on top-left edges, else -1.
-    const std::int64_t order = static_cast<std::int64_t>(dy) * (std::int64_t{1} << 32) - dx;
-    const std::int64_t bias = ~(order >> 63);
-    t.step_x[e] = -dy;
-    t.step_y[e] = dx;
-    // -dy * (kHalf - a.x) + dx * (kHalf - a.y), regrouped (exact in 64 bits): the cross term
-    // a.x * b.y - b.x * a.y needs no per-edge differences.
-    t.edge_origin[e] =
-        kHalf * (static_cast<std::int64_t>(dx) - dy) +
-        (static_cast<std::int64_t>(a.x) * b.y - static_cast<std::int64_t>(b.x) * a.y) + bias;
-  }
-
   // Room for `more` pairs past pair_count_. scratch_pairs is never shrunk (its size is the
   // capacity here), so once grown a frame writes it through a plain pointer.
   void reserve_pairs(std::size_t more) {
@@ -398,13 +390,12 @@ class ChunkBuilder {
   }
 
   // Conservative: false only if some edge excludes every pixel centre of the tile.
-  static bool overlaps_tile(const TriangleSetup& t, int x, int y) {
+  static bool overlaps_tile(const PieceEdges& edges, int x, int y) {
     for (int e = 0; e < 3; ++e) {
-      const std::int64_t at = t.edge_origin[e] + (static_cast<std::int64_t>(t.step_x[e]) * x +
-                                                  static_cast<std::int64_t>(t.step_y[e]) * y) *
-                                                     kSubpixel;
-      const std::int64_t sx = static_cast<std::int64_t>(t.step_x[e]) * (kTileSize - 1) * kSubpixel;
-      const std::int64_t sy = static_cast<std::int64_t>(t.step_y[e]) * (kTileSize - 1) * kSubpixel;
+      const std::int64_t sx0 = edges.step_x[e], sy0 = edges.step_y[e];
+      const std::int64_t at = edges.origin[e] + (sx0 * x + sy0 * y) * kSubpixel;
+      const std::int64_t sx = sx0 * (kTileSize - 1) * kSubpixel;
+      const std::int64_t sy = sy0 * (kTileSize - 1) * kSubpixel;
       if (at + std::max<std::int64_t>(sx, 0) + std::max<std::int64_t>(sy, 0) < 0) return false;
     }
     return true;
