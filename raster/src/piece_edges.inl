@@ -8,30 +8,36 @@
 // Edge e runs from vertex e to vertex e + 1 (mod 3); a pixel centre is inside where all three
 // are >= 0.
 struct PieceEdges {
-  std::int64_t origin[3];  // edge function + fill-rule bias at pixel (0, 0)'s centre
-  std::int32_t step_x[3];  // edge change per pixel in x, in units of kSubpixel
-  std::int32_t step_y[3];  // ... in y
+  std::int32_t from_x[3], from_y[3];  // edge e's first vertex, sub-pixel
+  std::int32_t step_x[3];             // edge change per pixel in x, in units of kSubpixel
+  std::int32_t step_y[3];             // ... in y
+  std::int32_t bias[3];               // fill rule: 0 on top-left edges, else -1
+  // Edge e's function plus bias at pixel (x, y)'s centre, exact in 64 bits: pixel centres of
+  // the image and the snapped vertices stay below 2^24 sub-pixel units apart and the steps
+  // below 2^24 (see kGuardBandPixels). Evaluated where a span or block walk starts, once per
+  // edge, rather than from a value at pixel (0, 0), whose cross term would cost two more
+  // products per edge.
+  std::int64_t at(int e, int x, int y) const {
+    const std::int64_t px = std::int64_t{x} * kSubpixel + kSubpixel / 2 - from_x[e];
+    const std::int64_t py = std::int64_t{y} * kSubpixel + kSubpixel / 2 - from_y[e];
+    return std::int64_t{step_x[e]} * px + std::int64_t{step_y[e]} * py + bias[e];
+  }
 };
 
 inline PieceEdges piece_edges(const TriangleSetup& t) {
-  constexpr std::int64_t kHalf = kSubpixel / 2;
   PieceEdges edges;
   for (int e = 0; e < 3; ++e) {
     const int f = e == 2 ? 0 : e + 1;
-    const std::int32_t ax = t.x[e], ay = t.y[e], bx = t.x[f], by = t.y[f];
-    const std::int32_t dx = bx - ax, dy = by - ay;
+    const std::int32_t dx = t.x[f] - t.x[e], dy = t.y[f] - t.y[e];
     // Top-left rule (y down, inside positive): left edges go up (dy < 0), top edges go right
     // (dy == 0, dx > 0), i.e. exactly when dy * 2^32 - dx < 0. Its sign bit gives the bias
     // without a data-dependent branch: 0 on top-left edges, else -1.
     const std::int64_t order = static_cast<std::int64_t>(dy) * (std::int64_t{1} << 32) - dx;
-    const std::int64_t bias = ~(order >> 63);
+    edges.bias[e] = static_cast<std::int32_t>(~(order >> 63));
+    edges.from_x[e] = t.x[e];
+    edges.from_y[e] = t.y[e];
     edges.step_x[e] = -dy;
     edges.step_y[e] = dx;
-    // -dy * (kHalf - a.x) + dx * (kHalf - a.y), regrouped (exact in 64 bits: snapped coordinates
-    // stay below 2^23, see kGuardBandPixels): the cross term needs no per-edge differences.
-    edges.origin[e] = kHalf * (static_cast<std::int64_t>(dx) - dy) +
-                      (static_cast<std::int64_t>(ax) * by - static_cast<std::int64_t>(bx) * ay) +
-                      bias;
   }
   return edges;
 }

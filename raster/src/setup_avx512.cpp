@@ -1,6 +1,6 @@
 // softao — triangle setup and binning, avx512 build of setup_kernel.inl.
 #if defined(__SSE2__)
-#include <emmintrin.h>
+#include <immintrin.h>
 #endif
 
 #include <algorithm>

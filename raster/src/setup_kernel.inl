@@ -51,9 +51,17 @@ int clip_polygon(const ClipVertex* in, int n, ClipVertex* out, Distance distance
 
 // A setup is read only by the tile stage, after every chunk is set up, and a frame's setups
 // (7.7 MB on sponza) are out of cache by then: non-temporal stores skip reading each line from
-// memory before writing it.
+// memory before writing it. Two 32-byte stores where AVX has them: bin 3.79 -> 3.49 ms against
+// four 16-byte ones on sponza (AVX-512 build; 3.74 -> 3.46 with AVX2), while one 64-byte store
+// was slower than either (its load from the just-assembled record waits on every field's store).
 inline void store_streaming(TriangleSetup* destination, const TriangleSetup& setup) {
-#if defined(__SSE2__)
+#if defined(__AVX__)
+  static_assert(sizeof(TriangleSetup) == 64 && alignof(TriangleSetup) == 64);
+  const auto* from = reinterpret_cast<const __m256i*>(&setup);
+  auto* to = reinterpret_cast<__m256i*>(destination);
+  _mm256_stream_si256(to, _mm256_load_si256(from));
+  _mm256_stream_si256(to + 1, _mm256_load_si256(from + 1));
+#elif defined(__SSE2__)
   static_assert(sizeof(TriangleSetup) % 16 == 0 && alignof(TriangleSetup) % 16 == 0);
   const auto* from = reinterpret_cast<const __m128i*>(&setup);
   auto* to = reinterpret_cast<__m128i*>(destination);
@@ -310,7 +318,8 @@ class ChunkBuilder {
                     static_cast<std::size_t>(ty1 - ty0 + 1));
       std::uint32_t* out = pairs_ + pair_count_;
       const bool test_tiles = (tx1 - tx0) > 1 && (ty1 - ty0) > 1;
-      const PieceEdges edges = test_tiles ? piece_edges(t) : PieceEdges{};
+      PieceEdges edges;  // read only when test_tiles
+      if (test_tiles) edges = piece_edges(t);
       for (int ty = ty0; ty <= ty1; ++ty) {
         for (int tx = tx0; tx <= tx1; ++tx) {
           if (test_tiles && !overlaps_tile(edges, tx * kTileSize, ty * kTileSize)) continue;
@@ -392,10 +401,9 @@ class ChunkBuilder {
   // Conservative: false only if some edge excludes every pixel centre of the tile.
   static bool overlaps_tile(const PieceEdges& edges, int x, int y) {
     for (int e = 0; e < 3; ++e) {
-      const std::int64_t sx0 = edges.step_x[e], sy0 = edges.step_y[e];
-      const std::int64_t at = edges.origin[e] + (sx0 * x + sy0 * y) * kSubpixel;
-      const std::int64_t sx = sx0 * (kTileSize - 1) * kSubpixel;
-      const std::int64_t sy = sy0 * (kTileSize - 1) * kSubpixel;
+      const std::int64_t at = edges.at(e, x, y);
+      const std::int64_t sx = std::int64_t{edges.step_x[e]} * (kTileSize - 1) * kSubpixel;
+      const std::int64_t sy = std::int64_t{edges.step_y[e]} * (kTileSize - 1) * kSubpixel;
       if (at + std::max<std::int64_t>(sx, 0) + std::max<std::int64_t>(sy, 0) < 0) return false;
     }
     return true;

@@ -318,7 +318,7 @@ inline BlockEdges block_edges_at(const PieceEdges& p, int bx, int by) {
   BlockEdges b;
   for (int e = 0; e < 3; ++e) {
     const std::int64_t sx = p.step_x[e], sy = p.step_y[e];
-    b.at[e] = p.origin[e] + (sx * bx + sy * by) * kSubpixel;
+    b.at[e] = p.at(e, bx, by);
     b.block_dx[e] = sx * kBlockSize * kSubpixel;
     b.block_dy[e] = sy * kBlockSize * kSubpixel;
     const std::int64_t sx7 = sx * (kBlockSize - 1) * kSubpixel;
@@ -459,11 +459,8 @@ inline void raster_span_rows(const TriangleSetup& t, const PieceEdges& p, int sp
   vint edge[3];
   vint edge_dy[3];  // per vector of rows
   for (int e = 0; e < 3; ++e) {
-    const std::int64_t at = p.origin[e] + (static_cast<std::int64_t>(p.step_x[e]) * span_x +
-                                           static_cast<std::int64_t>(p.step_y[e]) * y_first) *
-                                              kSubpixel;
-    edge[e] =
-        splat_i(static_cast<std::int32_t>(floor_div_subpixel(at))) + column * splat_i(p.step_x[e]);
+    edge[e] = splat_i(static_cast<std::int32_t>(floor_div_subpixel(p.at(e, span_x, y_first)))) +
+              column * splat_i(p.step_x[e]);
     if constexpr (kRowsPerVector > 1) edge[e] = edge[e] + lane_row() * splat_i(p.step_y[e]);
     edge_dy[e] = splat_i(p.step_y[e] * kRowsPerVector);
   }
