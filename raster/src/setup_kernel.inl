@@ -313,24 +313,8 @@ class ChunkBuilder {
       pairs_[pair_count_++] = (static_cast<std::uint32_t>(tile) << 16) | id;
       bin_area_[tile] += tile_share;
       ++bin_count_[tile];
-    } else {
-      reserve_pairs(static_cast<std::size_t>(tx1 - tx0 + 1) *
-                    static_cast<std::size_t>(ty1 - ty0 + 1));
-      std::uint32_t* out = pairs_ + pair_count_;
-      const bool test_tiles = (tx1 - tx0) > 1 && (ty1 - ty0) > 1;
-      PieceEdges edges;  // read only when test_tiles
-      if (test_tiles) edges = piece_edges(t);
-      for (int ty = ty0; ty <= ty1; ++ty) {
-        for (int tx = tx0; tx <= tx1; ++tx) {
-          if (test_tiles && !overlaps_tile(edges, tx * kTileSize, ty * kTileSize)) continue;
-          *out++ = (static_cast<std::uint32_t>(ty * tiles_x_ + tx) << 16) | id;
-          bin_area_[ty * tiles_x_ + tx] += tile_share;
-          ++bin_count_[ty * tiles_x_ + tx];
-        }
-      }
-      const std::size_t binned = static_cast<std::size_t>(out - (pairs_ + pair_count_));
-      if (binned == 0) return false;
-      pair_count_ += binned;
+    } else if (!bin_tiles(t, id, tile_share, tx0, tx1, ty0, ty1)) {
+      return false;
     }
     if (local == setup_capacity_) grow_setups();
     store_streaming(setups_ + local, t);
@@ -344,6 +328,36 @@ class ChunkBuilder {
           material};
     }
     return true;
+  }
+
+  // Bins a piece whose box covers tiles [tx0, tx1] × [ty0, ty1] (more than one) to each of them
+  // that it may overlap; false when that is none. Out of the per-triangle loop: a fifth of
+  // sponza's pieces come here.
+  [[gnu::noinline]] bool bin_tiles(const TriangleSetup& t, std::uint32_t id,
+                                   std::uint32_t tile_share, int tx0, int tx1, int ty0, int ty1) {
+    reserve_pairs(static_cast<std::size_t>(tx1 - tx0 + 1) *
+                  static_cast<std::size_t>(ty1 - ty0 + 1));
+    std::uint32_t* out = pairs_ + pair_count_;
+    const auto add = [&](int tx, int ty) {
+      *out++ = (static_cast<std::uint32_t>(ty * tiles_x_ + tx) << 16) | id;
+      bin_area_[ty * tiles_x_ + tx] += tile_share;
+      ++bin_count_[ty * tiles_x_ + tx];
+    };
+    if ((tx1 - tx0) > 1 && (ty1 - ty0) > 1) {  // wide enough in both directions to miss some
+      const PieceEdge edges[3] = {piece_edge(t, 0), piece_edge(t, 1), piece_edge(t, 2)};
+      for (int ty = ty0; ty <= ty1; ++ty) {
+        for (int tx = tx0; tx <= tx1; ++tx) {
+          if (overlaps_tile(edges, tx * kTileSize, ty * kTileSize)) add(tx, ty);
+        }
+      }
+    } else {
+      for (int ty = ty0; ty <= ty1; ++ty) {
+        for (int tx = tx0; tx <= tx1; ++tx) add(tx, ty);
+      }
+    }
+    const std::size_t binned = static_cast<std::size_t>(out - (pairs_ + pair_count_));
+    pair_count_ += binned;
+    return binned != 0;
   }
 
   // Upper bound of every depth the tile kernels compute for a pixel the piece covers: the plane
@@ -399,11 +413,11 @@ class ChunkBuilder {
   }
 
   // Conservative: false only if some edge excludes every pixel centre of the tile.
-  static bool overlaps_tile(const PieceEdges& edges, int x, int y) {
-    for (int e = 0; e < 3; ++e) {
-      const std::int64_t at = edges.at(e, x, y);
-      const std::int64_t sx = std::int64_t{edges.step_x[e]} * (kTileSize - 1) * kSubpixel;
-      const std::int64_t sy = std::int64_t{edges.step_y[e]} * (kTileSize - 1) * kSubpixel;
+  static bool overlaps_tile(const PieceEdge (&edges)[3], int x, int y) {
+    for (const PieceEdge& edge : edges) {
+      const std::int64_t at = edge.at(x, y);
+      const std::int64_t sx = std::int64_t{edge.step_x} * (kTileSize - 1) * kSubpixel;
+      const std::int64_t sy = std::int64_t{edge.step_y} * (kTileSize - 1) * kSubpixel;
       if (at + std::max<std::int64_t>(sx, 0) + std::max<std::int64_t>(sy, 0) < 0) return false;
     }
     return true;

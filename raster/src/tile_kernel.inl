@@ -314,11 +314,12 @@ struct BlockEdges {
   std::int64_t inside_min[3];             // 256 · min over them
 };
 
-inline BlockEdges block_edges_at(const PieceEdges& p, int bx, int by) {
+inline BlockEdges block_edges_at(const TriangleSetup& t, int bx, int by) {
   BlockEdges b;
   for (int e = 0; e < 3; ++e) {
-    const std::int64_t sx = p.step_x[e], sy = p.step_y[e];
-    b.at[e] = p.at(e, bx, by);
+    const PieceEdge edge = piece_edge(t, e);
+    const std::int64_t sx = edge.step_x, sy = edge.step_y;
+    b.at[e] = edge.at(bx, by);
     b.block_dx[e] = sx * kBlockSize * kSubpixel;
     b.block_dy[e] = sy * kBlockSize * kSubpixel;
     const std::int64_t sx7 = sx * (kBlockSize - 1) * kSubpixel;
@@ -344,15 +345,16 @@ struct BlockLanes {
   DepthBound bound;  // over one block
 };
 
-inline BlockLanes block_lanes(const TriangleSetup& t, const PieceEdges& p, std::uint32_t id) {
+inline BlockLanes block_lanes(const TriangleSetup& t, std::uint32_t id) {
   BlockLanes l;
   const vint column = lane_column();
   for (int e = 0; e < 3; ++e) {
-    l.edge_offset[e] = column * splat_i(p.step_x[e]);
+    const PieceEdge edge = piece_edge(t, e);
+    l.edge_offset[e] = column * splat_i(edge.step_x);
     if constexpr (kRowsPerVector > 1) {
-      l.edge_offset[e] = l.edge_offset[e] + lane_row() * splat_i(p.step_y[e]);
+      l.edge_offset[e] = l.edge_offset[e] + lane_row() * splat_i(edge.step_y);
     }
-    l.edge_dy[e] = splat_i(p.step_y[e] * kRowsPerVector);
+    l.edge_dy[e] = splat_i(edge.step_y * kRowsPerVector);
   }
   l.depth_lanes = to_float(column) * splat(static_cast<float>(t.depth_dx));
   l.id_lanes = bitcast_f(splat_i(static_cast<std::int32_t>(id)));
@@ -449,9 +451,8 @@ inline void raster_block(const TriangleSetup& t, const BlockLanes& lanes, const 
 // (kMaxSpans) and the span starts inside their box, which bounds every edge value in the span
 // below 2^30: int32.
 template <bool kCountFragments>
-inline void raster_span_rows(const TriangleSetup& t, const PieceEdges& p, int span_x, int x0,
-                             int x1, int y0, int y1, std::uint32_t id, const TileView& view,
-                             TileHiZ& hiz) {
+inline void raster_span_rows(const TriangleSetup& t, int span_x, int x0, int x1, int y0, int y1,
+                             std::uint32_t id, const TileView& view, TileHiZ& hiz) {
   // Rows are walked in vectors from an aligned row, so a vector's rows share a block row. A row
   // of the first or last vector outside [y0, y1] covers nothing, as in raster_block.
   const int y_first = y0 - (y0 - hiz.tile_y0) % kRowsPerVector;
@@ -459,10 +460,11 @@ inline void raster_span_rows(const TriangleSetup& t, const PieceEdges& p, int sp
   vint edge[3];
   vint edge_dy[3];  // per vector of rows
   for (int e = 0; e < 3; ++e) {
-    edge[e] = splat_i(static_cast<std::int32_t>(floor_div_subpixel(p.at(e, span_x, y_first)))) +
-              column * splat_i(p.step_x[e]);
-    if constexpr (kRowsPerVector > 1) edge[e] = edge[e] + lane_row() * splat_i(p.step_y[e]);
-    edge_dy[e] = splat_i(p.step_y[e] * kRowsPerVector);
+    const PieceEdge g = piece_edge(t, e);
+    edge[e] = splat_i(static_cast<std::int32_t>(floor_div_subpixel(g.at(span_x, y_first)))) +
+              column * splat_i(g.step_x);
+    if constexpr (kRowsPerVector > 1) edge[e] = edge[e] + lane_row() * splat_i(g.step_y);
+    edge_dy[e] = splat_i(g.step_y * kRowsPerVector);
   }
   // Depth is evaluated from row y0, as with one row per vector, for bit-identical results.
   const double depth_start = t.depth_origin + t.depth_dx * span_x + t.depth_dy * y0;
@@ -507,12 +509,12 @@ inline void raster_span_rows(const TriangleSetup& t, const PieceEdges& p, int sp
 // depth set-up. Inlined by force: past GCC's size limit, the call and the spills around it cost
 // more than the whole-block loop saved (callgrind: +2.1M instructions per sponza frame).
 template <bool kCountFragments>
-[[gnu::always_inline]] inline void raster_blocks(const TriangleSetup& t, const PieceEdges& p,
-                                                 int x0, int x1, int y0, int y1, std::uint32_t id,
-                                                 const TileView& view, TileHiZ& hiz) {
+[[gnu::always_inline]] inline void raster_blocks(const TriangleSetup& t, int x0, int x1, int y0,
+                                                 int y1, std::uint32_t id, const TileView& view,
+                                                 TileHiZ& hiz) {
   const int bx0 = x0 & ~(kBlockSize - 1), by0 = y0 & ~(kBlockSize - 1);
-  BlockEdges edges = block_edges_at(p, bx0, by0);
-  const BlockLanes lanes = block_lanes(t, p, id);
+  BlockEdges edges = block_edges_at(t, bx0, by0);
+  const BlockLanes lanes = block_lanes(t, id);
   for (int by = by0; by <= y1; by += kBlockSize) {
     std::int64_t at[3] = {edges.at[0], edges.at[1], edges.at[2]};
     bool in_run = false;
@@ -1080,8 +1082,6 @@ inline void raster_tile(const std::vector<Chunk>& chunks, int tx, int ty, Raster
         continue;
       }
     }
-    // Derived here, for the pieces that are drawn, rather than stored (TriangleSetup).
-    const PieceEdges edges = piece_edges(t);
     if (t.spans != 0) {
       // Narrow: 8-pixel spans side by side, kept inside this tile. They cover disjoint columns
       // (one moved left to stay in the tile masks the lanes of its neighbour), so no pixel is
@@ -1089,12 +1089,12 @@ inline void raster_tile(const std::vector<Chunk>& chunks, int tx, int ty, Raster
       const int last = tile_x0 + kTileSize - kSpanPixels;
       for (int begin = x0; begin <= x1; begin += kSpanPixels) {
         const int end = x1 < begin + kSpanPixels - 1 ? x1 : begin + kSpanPixels - 1;
-        raster_span_rows<kCountFragments>(t, edges, begin < last ? begin : last, begin, end, y0, y1,
-                                          id, view, hiz);
+        raster_span_rows<kCountFragments>(t, begin < last ? begin : last, begin, end, y0, y1, id,
+                                          view, hiz);
       }
       continue;
     }
-    raster_blocks<kCountFragments>(t, edges, x0, x1, y0, y1, id, view, hiz);
+    raster_blocks<kCountFragments>(t, x0, x1, y0, y1, id, view, hiz);
   }
   // Resolved while the tile is still in cache.
   resolve_tile(&view, targets, attributes, tx, ty, out);
