@@ -412,7 +412,6 @@ inline void raster_block(const TriangleSetup& t, const BlockLanes& lanes, const 
     std::size_t offset = view.at(bx, by);
     float* depth_ptr = view.inv_w + offset;
     float* id_ptr = reinterpret_cast<float*>(view.ids) + offset;
-    int written = 0;
     for (int j = 0; j < kBlockSize; j += kRowsPerVector) {
       vmask covered = in_x;
       if constexpr (!decltype(whole_block)::value) {  // inside every edge <=> their OR is >= 0
@@ -426,7 +425,6 @@ inline void raster_block(const TriangleSetup& t, const BlockLanes& lanes, const 
       store_rows8(id_ptr, stride, pass, lanes.id_lanes);
       // The block's rows as they now are: every one of its 64 pixels passes through here.
       farthest = min(farthest, select(pass, depth, stored));
-      written |= bits(pass);
       if constexpr (!decltype(whole_block)::value) {
         for (int e = 0; e < 3; ++e) edge_row[e] = edge_row[e] + lanes.edge_dy[e];
       }
@@ -434,16 +432,19 @@ inline void raster_block(const TriangleSetup& t, const BlockLanes& lanes, const 
       depth_ptr += row_step;
       id_ptr += row_step;
     }
-    return written;
   };
-  const int written = whole ? walk_rows(std::true_type{}) : walk_rows(std::false_type{});
+  if (whole) {
+    walk_rows(std::true_type{});
+  } else {
+    walk_rows(std::false_type{});
+  }
   // The walk has read and merged the whole block, so its bound is known exactly, here: no dirty
   // mark and no re-read of 64 depths by the next piece (the dirty test was the tile stage's most
-  // mispredicted branch). The same value the re-read would compute, since min is exact.
-  if (written != 0) {
-    hiz.farthest[block] = reduce_min(farthest);
-    hiz.dirty &= ~(std::uint64_t{1} << block);
-  }
+  // mispredicted branch). The same value the re-read would compute, since min is exact. Taken
+  // whether or not a pixel passed: a branch on that (a late result, after every row's compare)
+  // held 23% of the block walk's samples (benchmarks/NOTES.md, ninth session).
+  hiz.farthest[block] = reduce_min(farthest);
+  hiz.dirty &= ~(std::uint64_t{1} << block);
 }
 
 // Rows y0..y1 of a narrow triangle, columns x0..x1 of one 8-pixel span per row starting at
