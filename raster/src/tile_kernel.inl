@@ -242,21 +242,20 @@ inline double magnitude(double v) {
 // whose double plane value at pixel (0, 0) is `start`: the exact maximum plus kDepthBoundSlack
 // of the magnitudes involved, with room for the kernel starting up to 16 pixels away from where
 // `start` was taken (its double rounding is below 2^-33 of those magnitudes), plus
-// kDepthBoundFloor. Its terms that do not depend on `start` are kept, so the blocks of one piece
-// compute them once. (Whole pieces use setup's depth_bound, from their vertices.)
+// kDepthBoundFloor. Its terms that do not depend on `start` are summed once per piece, so a block
+// adds only its own magnitude's share to its start: two dependent operations where the walk
+// waits on the answer, not five. (Whole pieces use setup's depth_bound, from their vertices.)
 struct DepthBound {
-  double reach = 0.0;                   // the plane's largest rise over the region
-  double size_dx = 0.0, size_dy = 0.0;  // the slopes' magnitudes over the region plus the slack
+  // The plane's largest rise over the region, plus the slack on the slopes' magnitudes over it
+  // and the floor.
+  double rest = 0.0;
   DepthBound() = default;
   DepthBound(double dx, double dy, int cols, int rows)
       // Selecting the operand, not the product, compiles to maxsd rather than a branch.
-      : reach((dx > 0.0 ? dx : 0.0) * cols + (dy > 0.0 ? dy : 0.0) * rows),
-        size_dx(magnitude(dx) * (cols + 16)),
-        size_dy(magnitude(dy) * (rows + 16)) {}
-  double at(double start) const {
-    const double size = magnitude(start) + size_dx + size_dy;
-    return start + reach + size * kDepthBoundSlack + kDepthBoundFloor;
-  }
+      : rest((dx > 0.0 ? dx : 0.0) * cols + (dy > 0.0 ? dy : 0.0) * rows +
+             (magnitude(dx) * (cols + 16) + magnitude(dy) * (rows + 16)) * kDepthBoundSlack +
+             kDepthBoundFloor) {}
+  double at(double start) const { return start + magnitude(start) * kDepthBoundSlack + rest; }
 };
 
 // The largest depth_bound a piece with order key `key` (nearest_first_key) can have: its bits
@@ -500,9 +499,10 @@ inline void raster_span_rows(const TriangleSetup& t, int span_x, int x0, int x1,
   // The written pixels lie in [x0, x1] × [y0, y1]: at most two blocks per block row, and
   // usually one or two block rows. Marking all of them when any pixel passed costs one bound
   // re-read where a block row got none; tracking rows cost ~4 instructions on every row.
-  if (written == 0) return;
-  hiz.dirty |= block_box_bits(block_of(x0 - hiz.tile_x0), block_of(x1 - hiz.tile_x0),
-                              block_of(y0 - tile_y0), block_of(y1 - tile_y0));
+  // No branch on `written`, a late result (after every row's compare): a mask instead.
+  const std::uint64_t any_written = std::uint64_t{0} - static_cast<std::uint64_t>(written != 0);
+  hiz.dirty |= any_written & block_box_bits(block_of(x0 - hiz.tile_x0), block_of(x1 - hiz.tile_x0),
+                                            block_of(y0 - tile_y0), block_of(y1 - tile_y0));
 }
 
 // The 8×8 blocks of a triangle's tile-clamped box [x0, x1] × [y0, y1]. The edge values step by
