@@ -298,7 +298,7 @@ inline void stream_aligned(float* p, vfloat a) {
 inline void stream_fence() {}
 // Lanes [a, b] split by parity: even = a0 a2 ... b(n-2), odd = a1 a3 ... b(n-1).
 inline void deinterleave(vfloat a, vfloat b, vfloat& even, vfloat& odd) {
-  for (int i = 0; i < kLanes / 2; ++i) {
+  for (std::size_t i = 0; i < kLanes / 2; ++i) {
     even.v[i] = a.v[2 * i];
     odd.v[i] = a.v[2 * i + 1];
     even.v[kLanes / 2 + i] = b.v[2 * i];
@@ -336,7 +336,7 @@ inline float reduce_min(vfloat a) {
 }
 // The low three bytes of lanes [0, n) to p[0 .. 3n): packed r | g << 8 | b << 16 pixels as RGB.
 inline void store_rgb24_first(std::uint8_t* p, vint a, int n) {
-  for (int i = 0; i < n && i < 8; ++i) {
+  for (std::size_t i = 0; i < static_cast<std::size_t>(n) && i < 8; ++i) {
     p[3 * i] = static_cast<std::uint8_t>(a.v[i]);
     p[3 * i + 1] = static_cast<std::uint8_t>(a.v[i] >> 8);
     p[3 * i + 2] = static_cast<std::uint8_t>(a.v[i] >> 16);

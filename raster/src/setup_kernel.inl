@@ -305,8 +305,9 @@ class ChunkBuilder {
     const std::uint32_t id = static_cast<std::uint32_t>(local);
     // Each binned tile's overdraw estimate gets the box's area, at most one tile's (exact for a
     // piece inside one tile; a rough share is enough for the others).
-    const std::uint32_t tile_share = static_cast<std::uint32_t>(std::min<std::int64_t>(
-        std::int64_t{t.max_x - t.min_x + 1} * (t.max_y - t.min_y + 1), kTileSize * kTileSize));
+    const std::uint32_t tile_share = static_cast<std::uint32_t>(
+        std::min<std::int64_t>(std::int64_t{t.max_x - t.min_x + 1} * (t.max_y - t.min_y + 1),
+                               std::int64_t{kTileSize} * kTileSize));
     if (tx0 == tx1 && ty0 == ty1) {  // most pieces lie in one tile
       reserve_pairs(1);
       const int tile = ty0 * tiles_x_ + tx0;

@@ -825,7 +825,8 @@ class OutputPrefetch {
     Region& r = region_[regions_++];
     const auto begin = reinterpret_cast<std::uintptr_t>(first_row);
     const auto end = begin + static_cast<std::uintptr_t>(row_values) * 4;
-    r.first = reinterpret_cast<const char*>(begin & ~std::uintptr_t{63});
+    // The row's first line: stepped back from the pointer itself, not made from an integer.
+    r.first = static_cast<const char*>(first_row) - (begin & std::uintptr_t{63});
     r.lines =
         static_cast<int>(((end + 63) & ~std::uintptr_t{63}) - (begin & ~std::uintptr_t{63})) / 64;
     r.stride = stride * 4;
@@ -835,7 +836,8 @@ class OutputPrefetch {
   void step(int count) {
     for (; count > 0 && region_index_ < regions_; --count) {
       const Region& r = region_[region_index_];
-      __builtin_prefetch(r.first + static_cast<std::size_t>(row_) * r.stride + 64 * line_, 1);
+      __builtin_prefetch(
+          r.first + static_cast<std::size_t>(row_) * r.stride + std::size_t{64} * line_, 1);
       if (++line_ == r.lines) {
         line_ = 0;
         if (++row_ == r.rows) {
@@ -888,7 +890,7 @@ inline constexpr int kOutputLinesPerPiece = 4;  // see OutputPrefetch; 2 and 8 n
 // gathering or sorting them. Twice the tile: sponza at 1080p (about 7 samples per pixel) sorts
 // 481 of its 510 tiles; builtin:city:408 seen from above (3.6% of pairs hidden even when
 // sorted) sorts 64 and keeps 99.6% of what sorting every tile hid.
-inline constexpr std::uint64_t kNearestFirstArea = 2 * kTileSize * kTileSize;
+inline constexpr std::uint64_t kNearestFirstArea = std::uint64_t{2} * kTileSize * kTileSize;
 // ... and tiles of tiny pieces keep it too (mean box area under this, pixels): hiding one saves
 // little, while sorting costs the same per piece and fetches the setups out of address order.
 inline constexpr std::uint64_t kNearestFirstMeanArea = 16;
