@@ -8,7 +8,7 @@
 // Edge e of a piece runs from vertex e to vertex e + 1 (mod 3); a pixel centre is inside where
 // all three are >= 0. Derived per edge where a walk starts, in that walk's own scope: a struct of
 // all three, made once per piece in raster_tile, lived on the stack there (its registers are all
-// taken), and cost ~110 instructions a piece on builtin:city (benchmarks/NOTES.md).
+// taken), and cost ~114 instructions per piece-tile pair on builtin:city:408 (benchmarks/NOTES.md).
 struct PieceEdge {
   std::int32_t from_x, from_y;  // the edge's first vertex, sub-pixel
   std::int32_t step_x;          // edge change per pixel in x, in units of kSubpixel

@@ -77,9 +77,9 @@ struct VertexBuffer {
 
 // Everything the tile kernel needs of one (piece of a) triangle, in one cache line: 64-aligned
 // for setup_kernel.inl's streaming stores. The edge functions are not stored but derived from
-// the snapped vertices where a piece is drawn (piece_edges.inl): that costs ~45 instructions per
-// drawn piece-tile pair, against a second line per piece stored by setup and fetched by every
-// tile (96-byte setups before, benchmarks/NOTES.md, ninth session).
+// the snapped vertices where a piece is drawn (piece_edges.inl): ~65 more instructions per drawn
+// piece-tile pair, against a second line per piece that setup streamed and every tile fetched
+// (96-byte setups before: sponza's bin stage -0.3 to -0.6 ms, benchmarks/NOTES.md, ninth session).
 struct alignas(64) TriangleSetup {
   // Snapped vertices in sub-pixel units, ordered so the inside is on the positive side of each
   // edge (edge e runs from vertex e to vertex e + 1).
