@@ -932,10 +932,11 @@ inline TileLoad tile_load(const std::vector<Chunk>& chunks, int tx, int ty, int 
 // wins an exact tie, and the order is a function of the tile's pieces alone, so it is the same
 // for any thread count.
 // The sort is a stable counting sort on the key's offset from the tile's smallest key: one pass
-// when the tile's keys span under kOnePassKeys values (sponza 1080p: every sorted tile), two
-// 8-bit passes otherwise. Both give the order a full 16-bit radix sort gives. One pass instead
-// of two, and no histogram increments in the gather loop: sponza's gather and sort went from
-// 7.3M to 5.1M instructions a frame and from 22k to 9k mispredicted branches (AVX2, callgrind).
+// when the tile's keys span at most kOnePassKeys values (sponza 1080p: 462 of its 481 sorted
+// tiles), two 8-bit passes otherwise. Both give the order a full 16-bit radix sort gives. One
+// pass instead of two, and no histogram increments in the gather loop: sponza's gather and sort
+// went from 7.3M to 5.1M instructions a frame and from 22k to 9k mispredicted branches (AVX2,
+// callgrind).
 inline constexpr std::uint32_t kOnePassKeys = 1024;
 
 inline void order_tile_pieces(const std::vector<Chunk>& chunks, std::size_t count,
