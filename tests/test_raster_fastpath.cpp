@@ -292,6 +292,55 @@ TEST_CASE("a depth-only frame skips the attributes and keeps the same depth", "[
   }
 }
 
+TEST_CASE("frames whose tiles store normal codes instead of ids resolve the same planes",
+          "[raster]") {
+  // Normals without materials or a kept visibility buffer: the tiles write each pixel's normal
+  // code where they otherwise write its piece id. Against frames that keep ids (materials or the
+  // visibility buffer), at full and in-tile reduced resolution, with background in the image.
+  const Soup soup = layered_soup(11, false);
+  const Camera cam = origin_camera(0.5, 20.0, 60.0);
+  for (SimdRequest simd : test::available_simd()) {
+    for (int threads : {1, 2}) {
+      INFO("simd " << static_cast<int>(simd) << " threads " << threads);
+      auto context = test::make_context(threads, simd);
+      Rasterizer rasterizer(*context);
+      RasterStats stats;
+      for (int factor : {1, 2, 4}) {
+        INFO("reduced factor " << factor);
+        GBufferChannels ids, codes;
+        ids.normals = codes.normals = true;
+        ids.visibility = true;
+        codes.visibility = false;
+        ids.reduced_factor = codes.reduced_factor = factor;
+        ids.reduced_normals = codes.reduced_normals = true;
+        GBuffer with_ids, with_codes, reduced_ids, reduced_codes;
+        REQUIRE(
+            rasterizer.render(soup.scene, cam, 256, 128, ids, with_ids, stats, &reduced_ids).ok());
+        REQUIRE(
+            rasterizer.render(soup.scene, cam, 256, 128, codes, with_codes, stats, &reduced_codes)
+                .ok());
+        REQUIRE(same_bits(with_codes.depth, with_ids.depth));
+        REQUIRE(with_codes.normal == with_ids.normal);
+        std::size_t background = 0;
+        for (std::uint32_t code : with_codes.normal) background += code == kNoNormal;
+        REQUIRE(background > 0);
+        REQUIRE(background < with_codes.pixel_count() / 2);
+        if (factor > 1) {
+          REQUIRE(same_bits(reduced_codes.depth, reduced_ids.depth));
+          REQUIRE(reduced_codes.normal == reduced_ids.normal);
+        }
+        // Materials keep ids too, and normals come out the same.
+        GBufferChannels with_materials = codes;
+        with_materials.materials = true;
+        GBuffer g, reduced_g;
+        REQUIRE(rasterizer.render(soup.scene, cam, 256, 128, with_materials, g, stats, &reduced_g)
+                    .ok());
+        REQUIRE(g.normal == with_ids.normal);
+      }
+    }
+  }
+}
+
 TEST_CASE("resolved normals and materials are those of the triangle at each pixel", "[raster]") {
   // Strips 1 to 5 pixels wide with edges between pixel centres, each a tilted quad of two
   // triangles of their own materials, some left out: 8-pixel groups mix triangles and background in

@@ -116,6 +116,9 @@ struct alignas(64) Chunk {
   std::vector<std::uint16_t> order_keys;
   // Per setup, its FaceSource (written only in frames whose SetupFrame::attributes is set).
   std::vector<FaceSource> faces;
+  // Per setup, its attributes, computed right after the chunk's setup while its vertices are in
+  // cache (then copied into FlatAttributes at the chunk's first_id).
+  std::vector<std::uint32_t> normals, materials;
   std::vector<std::uint32_t> bin_start;
   std::vector<std::uint32_t> bin_items;
   // Per tile, the summed pixel area of its pieces' boxes within the tile: the tile's overdraw
@@ -143,6 +146,11 @@ struct alignas(64) Chunk {
 struct FlatAttributes {
   std::vector<std::uint32_t> normals;
   std::vector<std::uint32_t> materials;
+  // The tile kernels store each pixel's normal code in the tile's id plane instead of its piece
+  // id (frames whose only attribute is the normal, with no visibility buffer kept): the resolve
+  // then copies codes rather than gathering them by id (normals[] stays empty), and the plane's
+  // background value is kNoNormal rather than kBackgroundId.
+  bool payload_is_normal = false;
 };
 
 // The raster targets: padded to whole tiles so kernels never bounds-check rows.

@@ -334,6 +334,13 @@ Status Rasterizer::render(const Scene& scene, const Camera& camera, int width, i
   t.tile_written.assign(static_cast<std::size_t>(t.tiles_x) * t.tiles_y, 0);
   t.clear_inv_w = static_cast<float>(1.0 / camera.zfar);
 
+  const int factor = channels.reduced_factor;
+  // The reduction runs inside the tile tasks when every block lies in one tile, after them
+  // otherwise, where it reads the visibility buffer.
+  const bool reduce_in_tiles =
+      (factor == 2 || factor == 4) && width % factor == 0 && height % factor == 0;
+  const bool keep_visibility = channels.visibility || (factor > 1 && !reduce_in_tiles);
+
   SetupFrame frame;
   frame.instances = &im.instances;
   frame.vertices = &im.vertices;
@@ -347,10 +354,19 @@ Status Rasterizer::render(const Scene& scene, const Camera& camera, int width, i
   const std::size_t triangles = stats.triangles_in;
   const std::size_t chunk_count = (triangles + kChunkTriangles - 1) / kChunkTriangles;
   im.chunks.resize(chunk_count);
+  const bool with_materials = frame.attributes && channels.materials;
   im.context.pool().parallel_for(chunk_count, [&](std::size_t c, int) {
     const std::size_t first = c * kChunkTriangles;
+    Chunk& chunk = im.chunks[c];
     im.kernels.setup_and_bin_chunk(frame, first, std::min(kChunkTriangles, triangles - first),
-                                   im.chunks[c]);
+                                   chunk);
+    if (frame.attributes) {
+      chunk.normals.resize(chunk.setup_count);
+      chunk.materials.resize(with_materials ? chunk.setup_count : 0);
+      im.kernels.face_attributes(im.vertices, chunk.faces.data(), chunk.setup_count,
+                                 chunk.normals.data(),
+                                 with_materials ? chunk.materials.data() : nullptr);
+    }
   });
   for (const Chunk& c : im.chunks) {
     if (c.bad_mesh == nullptr) continue;
@@ -372,35 +388,33 @@ Status Rasterizer::render(const Scene& scene, const Camera& camera, int width, i
   if (ids >= 0x7FFFFFFFu) {
     return Status::error("scene: more than 2^31 triangle pieces survive clipping");
   }
-  // Attributes become dense planes indexed by global id, for the resolve.
+  // Attributes become dense planes indexed by global id, for the resolve, unless the tiles store
+  // the normal codes themselves.
   FlatAttributes& fa = im.attributes;
-  fa.normals.resize(frame.attributes ? ids : 0);
-  const bool with_materials = frame.attributes && channels.materials;
+  fa.payload_is_normal =
+      frame.attributes && !with_materials && !keep_visibility && !channels.fragments;
+  const bool flat = frame.attributes && !fa.payload_is_normal;
+  fa.normals.resize(flat ? ids : 0);
   fa.materials.resize(with_materials ? ids : 0);
-  if (frame.attributes) {
-    im.context.pool().parallel_for(chunk_count, [&](std::size_t c, int) {
-      const Chunk& chunk = im.chunks[c];
-      im.kernels.face_attributes(im.vertices, chunk.faces.data(), chunk.setup_count,
-                                 fa.normals.data() + chunk.first_id,
-                                 with_materials ? fa.materials.data() + chunk.first_id : nullptr);
-    });
+  if (flat) {
+    for (const Chunk& c : im.chunks) {
+      std::copy(c.normals.begin(), c.normals.end(), fa.normals.begin() + c.first_id);
+      if (with_materials) {
+        std::copy(c.materials.begin(), c.materials.end(), fa.materials.begin() + c.first_id);
+      }
+    }
   }
   stats.bin_ms = elapsed_ms(start);
 
   start = std::chrono::steady_clock::now();
   ResolveOutputs outputs = im.prepare_outputs(channels, out);
-  const int factor = channels.reduced_factor;
   ReducedOutputs reduced_outputs;
-  // Inside the tile tasks when every block lies in one tile; after them otherwise.
-  const bool reduce_in_tiles =
-      (factor == 2 || factor == 4) && width % factor == 0 && height % factor == 0;
   if (factor > 1) {
     reduced_outputs =
         im.prepare_reduced(factor, channels.reduced_normals, *reduced, im.reduced_columns);
     if (reduce_in_tiles) outputs.reduced = &reduced_outputs;
   }
-  // The reduction after the tiles reads the visibility buffer.
-  outputs.keep_visibility = channels.visibility || (factor > 1 && !reduce_in_tiles);
+  outputs.keep_visibility = keep_visibility;
   im.visibility_kept = outputs.keep_visibility || channels.fragments;
   stats.resolve_ms = elapsed_ms(start);
 

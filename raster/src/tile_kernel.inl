@@ -550,6 +550,23 @@ inline vint fetch_attribute(const std::uint32_t* plane, vint id, vmask drawn, st
   return select(drawn, gather_i(values, id, drawn), background);
 }
 
+// What the tile's id plane holds where nothing was drawn (FlatAttributes::payload_is_normal).
+inline std::uint32_t background_payload(const FlatAttributes& attributes) {
+  return attributes.payload_is_normal ? kNoNormal : kBackgroundId;
+}
+
+// The normal codes of pixels whose id-plane values are `payload` (kNoNormal where not drawn):
+// the values themselves when the plane holds codes, else looked up by piece id.
+inline vint normals_of(const FlatAttributes& attributes, vint payload, vmask drawn) {
+  if (attributes.payload_is_normal) {
+    return select(drawn, payload, splat_i(static_cast<std::int32_t>(kNoNormal)));
+  }
+  return fetch_attribute(attributes.normals.data(), payload, drawn, kNoNormal);
+}
+inline std::uint32_t normal_of(const FlatAttributes& attributes, std::uint32_t payload) {
+  return attributes.payload_is_normal ? payload : attributes.normals[payload];
+}
+
 // The full-resolution planes of one row of a tile being resolved (null: not resolved).
 struct ResolveRow {
   float* depth;
@@ -572,7 +589,7 @@ struct ResolveRow {
 template <bool kFull>
 inline void resolve_group(const TileView* view, const FlatAttributes& attributes,
                           const ResolveRow& row, int x, int y, int count) {
-  const vint background = splat_i(static_cast<std::int32_t>(kBackgroundId));
+  const vint background = splat_i(static_cast<std::int32_t>(background_payload(attributes)));
   const std::size_t src = view != nullptr ? view->at(x, y) : 0;
   const vint id =
       view != nullptr ? load_i(reinterpret_cast<const std::int32_t*>(view->ids + src)) : background;
@@ -586,7 +603,7 @@ inline void resolve_group(const TileView* view, const FlatAttributes& attributes
     store_masked(row.depth + x, lanes, linear);
   }
   if (row.normal != nullptr) {
-    const vfloat code = bitcast_f(fetch_attribute(attributes.normals.data(), id, drawn, kNoNormal));
+    const vfloat code = bitcast_f(normals_of(attributes, id, drawn));
     auto* const plane = reinterpret_cast<float*>(row.normal + x);
     if constexpr (kFull) {
       if (row.stream_normals == ResolveRow::Stream::kVector) {
@@ -698,7 +715,7 @@ inline void reduced_pixel(const Rows& rows, const FlatAttributes& attributes,
   }
   const bool found = nearest < __builtin_inff();
   out.depth[o] = found ? nearest : 0.0f;
-  if (out.normal != nullptr) out.normal[o] = found ? attributes.normals[chosen] : kNoNormal;
+  if (out.normal != nullptr) out.normal[o] = found ? normal_of(attributes, chosen) : kNoNormal;
 }
 
 // kLanes reduced pixels from x0 of an aligned row. kFactor · kLanes divides the tile size, so
@@ -753,8 +770,7 @@ inline void reduced_group(const Rows& rows, const FlatAttributes& attributes,
   const vmask found = nearest < infinity;
   store(out.depth + o, select(found, nearest, zero));
   if (out.normal != nullptr) {
-    store_i(reinterpret_cast<std::int32_t*>(out.normal + o),
-            fetch_attribute(attributes.normals.data(), chosen, found, kNoNormal));
+    store_i(reinterpret_cast<std::int32_t*>(out.normal + o), normals_of(attributes, chosen, found));
   }
 }
 
@@ -997,6 +1013,14 @@ inline const TriangleSetup& piece_setup(const std::vector<Chunk>& chunks, std::u
 inline std::uint32_t piece_id(const std::vector<Chunk>& chunks, std::uint64_t entry) {
   return chunks[(entry >> 16) & 0xFFFFFFFFu].first_id + static_cast<std::uint32_t>(entry & 0xFFFF);
 }
+// What the piece writes to the tile's id plane: its id, or its normal code (payload_is_normal).
+inline std::uint32_t piece_payload(const std::vector<Chunk>& chunks, std::uint64_t entry,
+                                   const FlatAttributes& attributes) {
+  if (attributes.payload_is_normal) {
+    return chunks[(entry >> 16) & 0xFFFFFFFFu].normals[entry & 0xFFFF];
+  }
+  return piece_id(chunks, entry);
+}
 
 template <bool kCountFragments>
 inline void raster_tile(const std::vector<Chunk>& chunks, int tx, int ty, RasterTargets& targets,
@@ -1032,11 +1056,12 @@ inline void raster_tile(const std::vector<Chunk>& chunks, int tx, int ty, Raster
     view.stride = kTileSize;
   }
   const float clear_depth = targets.clear_inv_w;
+  const std::uint32_t clear_payload = background_payload(attributes);
   for (int y = 0; y < kTileSize; ++y) {
     const std::size_t row = static_cast<std::size_t>(y) * view.stride;
     for (int x = 0; x < kTileSize; ++x) {
       view.inv_w[row + x] = clear_depth;
-      view.ids[row + x] = kBackgroundId;
+      view.ids[row + x] = clear_payload;
       if constexpr (kCountFragments) view.fragments[row + x] = 0;
     }
   }
@@ -1072,9 +1097,12 @@ inline void raster_tile(const std::vector<Chunk>& chunks, int tx, int ty, Raster
     if (k + ahead < count) {
       const auto* next = reinterpret_cast<const char*>(&piece_setup(chunks, order[k + ahead]));
       __builtin_prefetch(next);
+      if (attributes.payload_is_normal) {
+        const std::uint64_t e = order[k + ahead];
+        __builtin_prefetch(chunks[(e >> 16) & 0xFFFFFFFFu].normals.data() + (e & 0xFFFF));
+      }
     }
     const TriangleSetup& t = piece_setup(chunks, order[k]);
-    const std::uint32_t id = piece_id(chunks, order[k]);
     const int x0 = t.min_x > tile_x0 ? t.min_x : tile_x0;
     const int y0 = t.min_y > tile_y0 ? t.min_y : tile_y0;
     const int x1 = t.max_x < tile_x0 + kTileSize - 1 ? t.max_x : tile_x0 + kTileSize - 1;
@@ -1086,6 +1114,7 @@ inline void raster_tile(const std::vector<Chunk>& chunks, int tx, int ty, Raster
         continue;
       }
     }
+    const std::uint32_t id = piece_payload(chunks, order[k], attributes);
     if (t.spans != 0) {
       // Narrow: 8-pixel spans side by side, kept inside this tile. They cover disjoint columns
       // (one moved left to stay in the tile masks the lanes of its neighbour), so no pixel is
