@@ -124,6 +124,8 @@ Status Renderer::render(const Scene& scene, const FrameSettings& settings, Frame
     channels.reduced_normals = needs_normals(mode);
   }
   channels.visibility = false;  // nothing here reads it after the frame
+  // A full-resolution screen-space pass gathers depth right after the raster.
+  channels.depth_read_next = reduces_resolution(mode) && factor == 1;
   auto start = std::chrono::steady_clock::now();
   if (Status s = rasterizer_.render(scene, settings.camera, settings.width, settings.height,
                                     channels, result.gbuffer, timings.raster, &reduced_gbuffer_);

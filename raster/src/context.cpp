@@ -1,5 +1,7 @@
 #include "softao/context.hpp"
 
+#include "raster_internal.hpp"
+
 #include <cpuid.h>
 
 #include <thread>
@@ -46,7 +48,19 @@ bool detect_avx512() {
   return (b & needed) == needed;
 }
 
+// CPUID vendor string "GenuineIntel".
+bool detect_intel() {
+  unsigned a = 0, b = 0, c = 0, d = 0;
+  if (!__get_cpuid(0, &a, &b, &c, &d)) return false;
+  return b == 0x756E6547u && d == 0x49656E69u && c == 0x6C65746Eu;
+}
+
 }  // namespace
+
+bool raster::cpu_is_intel() {
+  static const bool intel = detect_intel();
+  return intel;
+}
 
 bool cpu_has_avx512() {
   static const bool has = detect_avx512();

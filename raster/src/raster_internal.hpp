@@ -22,6 +22,9 @@ inline constexpr int kSubpixel = 1 << kSubpixelBits;
 // fit int32 with room to spare, and edge functions at any pixel fit int64.
 inline constexpr float kGuardBandPixels = 16000.0f;
 
+// The CPU's vendor is Intel (context.cpp): picks the depth plane's stores (ResolveOutputs).
+bool cpu_is_intel();
+
 inline constexpr int kTileSize = 64;   // pixels; a tile is one parallel raster task
 inline constexpr int kBlockSize = 8;   // pixels; the unit of trivial accept/reject
 inline constexpr int kSpanPixels = 8;  // pixels per span (a row of a narrow piece)
@@ -187,6 +190,8 @@ struct ResolveOutputs {
   const ReducedOutputs* reduced = nullptr;
   // Copy each tile to the targets' visibility buffer (GBufferChannels::visibility).
   bool keep_visibility = true;
+  // Write full-resolution depth with streaming stores (see Rasterizer::render).
+  bool stream_depth = false;
 };
 
 // A chunk's bin for one tile: entries [begin, end) of its bin_items.

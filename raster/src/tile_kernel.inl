@@ -576,12 +576,34 @@ struct ResolveRow {
   // go out with non-temporal stores where the row's groups start 16-byte aligned, which skips the
   // read-for-ownership (-30% raster time on sponza at 1080p when they were 24 MB of floats; plain
   // stores of the 8 MB of codes still cost 1.6-2.9 ms of raster, NOTES).
-  // Depth is never streamed (HBAO gathers it at random right after), nor are the reduced planes
-  // (their tile rows are two lines; streaming them measured slower). Rows aligned to a whole vector
-  // (any width that is a multiple of 16, since the planes start on a cache line) take one store per
-  // vector.
-  enum class Stream { kNo, k16, kVector } stream_normals;
+  // Depth too, unless ResolveOutputs::stream_depth is off (its next reader gathers it, on a CPU
+  // where that was faster from cache, or the in-tile reduction reads it right back). The reduced
+  // planes never are (their tile rows are two lines; streaming them measured slower). Rows
+  // aligned to a whole vector (any width that is a multiple of 16, since the planes start on a
+  // cache line) take one store per vector.
+  enum class Stream { kNo, k16, kVector };
+  Stream stream_depth, stream_normals;
 };
+
+// How a row of `plane` can be streamed: x0 is a multiple of kLanes, so every group of the row
+// shares its first one's alignment.
+inline ResolveRow::Stream row_stream(const void* first_group) {
+  const auto bits = reinterpret_cast<std::uintptr_t>(first_group);
+  return (bits & (sizeof(vfloat) - 1)) == 0 ? ResolveRow::Stream::kVector
+         : (bits & 15) == 0                 ? ResolveRow::Stream::k16
+                                            : ResolveRow::Stream::kNo;
+}
+
+// One full group into a plane row, streamed as `how` allows.
+inline void store_group(float* p, vfloat v, ResolveRow::Stream how) {
+  if (how == ResolveRow::Stream::kVector) {
+    stream_aligned(p, v);
+  } else if (how == ResolveRow::Stream::k16) {
+    stream(p, v);
+  } else {
+    store(p, v);
+  }
+}
 
 // Resolves the kLanes pixels from column x of a row (the first `count` of them when kFull is
 // false: the image's last group in a row, stored masked, since the next row's pixels may belong
@@ -598,7 +620,7 @@ inline void resolve_group(const TileView* view, const FlatAttributes& attributes
   const vfloat linear = select(drawn, splat(1.0f) / inv_w, splat(0.0f));
   const vmask lanes = kFull ? vmask{} : mask_first(count);
   if constexpr (kFull) {
-    store(row.depth + x, linear);
+    store_group(row.depth + x, linear, row.stream_depth);
   } else {
     store_masked(row.depth + x, lanes, linear);
   }
@@ -606,13 +628,7 @@ inline void resolve_group(const TileView* view, const FlatAttributes& attributes
     const vfloat code = bitcast_f(normals_of(attributes, id, drawn));
     auto* const plane = reinterpret_cast<float*>(row.normal + x);
     if constexpr (kFull) {
-      if (row.stream_normals == ResolveRow::Stream::kVector) {
-        stream_aligned(plane, code);
-      } else if (row.stream_normals == ResolveRow::Stream::k16) {
-        stream(plane, code);
-      } else {
-        store(plane, code);
-      }
+      store_group(plane, code, row.stream_normals);
     } else {
       store_masked(plane, lanes, code);
     }
@@ -639,14 +655,9 @@ inline void resolve_tile(const TileView* view, const RasterTargets& targets,
     const std::size_t dst = static_cast<std::size_t>(y) * width;
     const auto plane = [dst](auto* p) { return p != nullptr ? p + dst : nullptr; };
     ResolveRow row{plane(out.depth), plane(out.normal), plane(out.material),
-                   ResolveRow::Stream::kNo};
-    if (row.normal != nullptr) {
-      // x0 is a multiple of kLanes, so every group of the row shares its first one's alignment.
-      const auto bits = reinterpret_cast<std::uintptr_t>(row.normal + x0);
-      row.stream_normals = (bits & (sizeof(vfloat) - 1)) == 0 ? ResolveRow::Stream::kVector
-                           : (bits & 15) == 0                 ? ResolveRow::Stream::k16
-                                                              : ResolveRow::Stream::kNo;
-    }
+                   ResolveRow::Stream::kNo, ResolveRow::Stream::kNo};
+    if (out.stream_depth) row.stream_depth = row_stream(row.depth + x0);
+    if (row.normal != nullptr) row.stream_normals = row_stream(row.normal + x0);
     int x = x0;
     for (; x + kLanes <= x1; x += kLanes) resolve_group<true>(view, attributes, row, x, y, kLanes);
     if (x < x1) resolve_group<false>(view, attributes, row, x, y, x1 - x);

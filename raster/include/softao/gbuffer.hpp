@@ -70,6 +70,11 @@ struct GBufferChannels {
   // Keep the frame's visibility buffer (per pixel 1/w and triangle id, 8 bytes) for
   // Rasterizer::resolve_reduced after render(). Off saves writing it (16 MB at 1080p).
   bool visibility = true;
+  // The caller's next pass reads the depth plane at random (full-resolution screen-space AO
+  // does). On CPUs where keeping it in cache for that pass was measured to pay (Intel's), the
+  // resolve then writes depth with ordinary stores. Otherwise depth, like the normals, is
+  // streamed past the cache, without reading each line for ownership first.
+  bool depth_read_next = false;
 };
 
 struct GBuffer {
