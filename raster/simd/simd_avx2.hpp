@@ -223,6 +223,19 @@ inline void deinterleave(vfloat a, vfloat b, vfloat& even, vfloat& odd) {
   even.v = _mm256_castpd_ps(_mm256_permute4x64_pd(_mm256_castps_pd(e), _MM_SHUFFLE(3, 1, 2, 0)));
   odd.v = _mm256_castpd_ps(_mm256_permute4x64_pd(_mm256_castps_pd(o), _MM_SHUFFLE(3, 1, 2, 0)));
 }
+// kLanes (x, y, z) triples from the 3 * kLanes floats at p, split into three vectors. Each
+// component takes its lanes from the three loads at positions that differ mod 8, so two blends
+// gather them into one register and one permute orders them: no gathers.
+inline void load_xyz(const float* p, vfloat& x, vfloat& y, vfloat& z) {
+  const __m256 a = _mm256_loadu_ps(p), b = _mm256_loadu_ps(p + 8), c = _mm256_loadu_ps(p + 16);
+  // x: a0 a3 a6 | b1 b4 b7 | c2 c5; y: a1 a4 a7 | b2 b5 | c0 c3 c6; z: a2 a5 | b0 b3 b6 | c1 c4 c7.
+  const __m256 x_abc = _mm256_blend_ps(_mm256_blend_ps(a, b, 0x92), c, 0x24);
+  const __m256 y_abc = _mm256_blend_ps(_mm256_blend_ps(a, b, 0x24), c, 0x49);
+  const __m256 z_abc = _mm256_blend_ps(_mm256_blend_ps(a, b, 0x49), c, 0x92);
+  x.v = _mm256_permutevar8x32_ps(x_abc, _mm256_setr_epi32(0, 3, 6, 1, 4, 7, 2, 5));
+  y.v = _mm256_permutevar8x32_ps(y_abc, _mm256_setr_epi32(1, 4, 7, 2, 5, 0, 3, 6));
+  z.v = _mm256_permutevar8x32_ps(z_abc, _mm256_setr_epi32(2, 5, 0, 3, 6, 1, 4, 7));
+}
 inline vfloat gather(const float* base, vint idx, vmask active) {
   return {_mm256_mask_i32gather_ps(_mm256_setzero_ps(), base, idx.v, active.v, 4)};
 }

@@ -235,6 +235,21 @@ inline void deinterleave(vfloat a, vfloat b, vfloat& even, vfloat& odd) {
   even.v = _mm512_permutex2var_ps(a.v, even_index, b.v);
   odd.v = _mm512_permutex2var_ps(a.v, odd_index, b.v);
 }
+// kLanes (x, y, z) triples from the 3 * kLanes floats at p, split into three vectors: three
+// loads and six two-source permutes instead of three gathers.
+inline void load_xyz(const float* p, vfloat& x, vfloat& y, vfloat& z) {
+  const __m512 a = _mm512_loadu_ps(p), b = _mm512_loadu_ps(p + 16), c = _mm512_loadu_ps(p + 32);
+  // First from a:b (indices 0-31), then the lanes past 31 from c (16 + its index).
+  const __m512i x_ab = _mm512_setr_epi32(0, 3, 6, 9, 12, 15, 18, 21, 24, 27, 30, 0, 0, 0, 0, 0);
+  const __m512i x_c = _mm512_setr_epi32(0, 1, 2, 3, 4, 5, 6, 7, 8, 9, 10, 17, 20, 23, 26, 29);
+  const __m512i y_ab = _mm512_setr_epi32(1, 4, 7, 10, 13, 16, 19, 22, 25, 28, 31, 0, 0, 0, 0, 0);
+  const __m512i y_c = _mm512_setr_epi32(0, 1, 2, 3, 4, 5, 6, 7, 8, 9, 10, 18, 21, 24, 27, 30);
+  const __m512i z_ab = _mm512_setr_epi32(2, 5, 8, 11, 14, 17, 20, 23, 26, 29, 0, 0, 0, 0, 0, 0);
+  const __m512i z_c = _mm512_setr_epi32(0, 1, 2, 3, 4, 5, 6, 7, 8, 9, 16, 19, 22, 25, 28, 31);
+  x.v = _mm512_permutex2var_ps(_mm512_permutex2var_ps(a, x_ab, b), x_c, c);
+  y.v = _mm512_permutex2var_ps(_mm512_permutex2var_ps(a, y_ab, b), y_c, c);
+  z.v = _mm512_permutex2var_ps(_mm512_permutex2var_ps(a, z_ab, b), z_c, c);
+}
 inline vfloat gather(const float* base, vint idx, vmask active) {
   return {_mm512_mask_i32gather_ps(_mm512_setzero_ps(), active.v, idx.v, base, 4)};
 }

@@ -305,6 +305,14 @@ inline void deinterleave(vfloat a, vfloat b, vfloat& even, vfloat& odd) {
     odd.v[kLanes / 2 + i] = b.v[2 * i + 1];
   }
 }
+// kLanes (x, y, z) triples from the 3 * kLanes floats at p, split into three vectors.
+inline void load_xyz(const float* p, vfloat& x, vfloat& y, vfloat& z) {
+  SOFTAO_LANES {
+    x.v[i] = p[3 * i];
+    y.v[i] = p[3 * i + 1];
+    z.v[i] = p[3 * i + 2];
+  }
+}
 inline vfloat gather(const float* base, vint idx, vmask active) {
   vfloat r;
   SOFTAO_LANES r.v[i] = active.v[i] ? base[idx.v[i]] : 0.0f;
