@@ -645,6 +645,34 @@ inline void resolve_group(const TileView* view, const FlatAttributes& attributes
   }
 }
 
+// The full groups [x, x_end) of row y of a drawn tile whose planes are all streamed a whole
+// vector at a time and that resolves no materials: the common row (every width that is a multiple
+// of 16), without resolve_group's per-group choices. kNormals: normals are resolved; kCodes:
+// the id plane holds their codes (FlatAttributes::payload_is_normal). Same values and stores as
+// resolve_group.
+template <bool kNormals, bool kCodes>
+inline void resolve_streamed_row(const TileView& view, const FlatAttributes& attributes,
+                                 const ResolveRow& row, int x, int x_end, int y) {
+  const vint background = splat_i(static_cast<std::int32_t>(background_payload(attributes)));
+  const auto* ids = reinterpret_cast<const std::int32_t*>(view.ids + view.at(x, y));
+  const float* inv_w = view.inv_w + view.at(x, y);
+  float* depth = row.depth + x;
+  auto* normal = reinterpret_cast<float*>(row.normal + x);
+  for (int n = (x_end - x) / kLanes; n > 0; --n) {
+    const vint id = load_i(ids);
+    const vmask drawn = !(id == background);
+    stream_aligned(depth, select(drawn, splat(1.0f) / load(inv_w), splat(0.0f)));
+    if constexpr (kNormals) {
+      // Codes: background lanes already hold kNoNormal.
+      stream_aligned(normal, bitcast_f(kCodes ? id : normals_of(attributes, id, drawn)));
+      normal += kLanes;
+    }
+    ids += kLanes;
+    inv_w += kLanes;
+    depth += kLanes;
+  }
+}
+
 // Linear depth = 1 / (1/w), face normals and material ids for one tile, read from `view` (null:
 // nothing was drawn into the tile); background gets 0 (and kNoMaterial). Output rows are tight
 // (stride = width). Ends with a store fence: other threads read the normals next.
@@ -664,6 +692,21 @@ inline void resolve_tile(const TileView* view, const RasterTargets& targets,
     if (out.stream_depth) row.stream_depth = row_stream(row.depth + x0);
     if (row.normal != nullptr) row.stream_normals = row_stream(row.normal + x0);
     int x = x0;
+    const int x_full = x0 + (x1 - x0) / kLanes * kLanes;
+    const bool streamed =
+        view != nullptr && row.material == nullptr &&
+        row.stream_depth == ResolveRow::Stream::kVector &&
+        (row.normal == nullptr || row.stream_normals == ResolveRow::Stream::kVector);
+    if (streamed && row.normal == nullptr) {
+      resolve_streamed_row<false, false>(*view, attributes, row, x, x_full, y);
+      x = x_full;
+    } else if (streamed && attributes.payload_is_normal) {
+      resolve_streamed_row<true, true>(*view, attributes, row, x, x_full, y);
+      x = x_full;
+    } else if (streamed) {
+      resolve_streamed_row<true, false>(*view, attributes, row, x, x_full, y);
+      x = x_full;
+    }
     for (; x + kLanes <= x1; x += kLanes) resolve_group<true>(view, attributes, row, x, y, kLanes);
     if (x < x1) resolve_group<false>(view, attributes, row, x, y, x1 - x);
   }
