@@ -336,6 +336,15 @@ TEST_CASE("frames whose tiles store normal codes instead of ids resolve the same
         REQUIRE(rasterizer.render(soup.scene, cam, 256, 128, with_materials, g, stats, &reduced_g)
                     .ok());
         REQUIRE(g.normal == with_ids.normal);
+        REQUIRE(same_bits(g.depth, with_ids.depth));
+        // Depth alone (the resolve's row path without normals) and depth read next.
+        GBufferChannels depth_only;
+        depth_only.visibility = false;
+        depth_only.depth_read_next = true;
+        depth_only.reduced_factor = factor;
+        REQUIRE(
+            rasterizer.render(soup.scene, cam, 256, 128, depth_only, g, stats, &reduced_g).ok());
+        REQUIRE(same_bits(g.depth, with_ids.depth));
       }
     }
   }
