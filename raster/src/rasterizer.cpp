@@ -415,13 +415,11 @@ Status Rasterizer::render(const Scene& scene, const Camera& camera, int width, i
     if (reduce_in_tiles) outputs.reduced = &reduced_outputs;
   }
   outputs.keep_visibility = keep_visibility;
-  // Depth is streamed unless the reduction in the tiles reads it right back, or the caller's
-  // next pass gathers it where that pass was measured faster from cache: HBAO at 1080p took
-  // 2.2-3.1 ms longer reading streamed depth on a Sapphire Rapids (fourth and seventh
-  // sessions), against no change on a Zen 5, whose raster it saves 0.3-0.4 ms (tenth;
-  // benchmarks/NOTES.md).
-  outputs.stream_depth =
-      outputs.reduced == nullptr && !(channels.depth_read_next && cpu_is_intel());
+  // Depth is streamed unless the caller's next pass gathers it where that pass was measured
+  // faster from cache: HBAO at 1080p took 2.2-3.1 ms longer reading streamed depth on a Sapphire
+  // Rapids (fourth and seventh sessions), against no change on a Zen 5, whose raster it saves
+  // 0.3-0.4 ms (tenth; benchmarks/NOTES.md).
+  outputs.stream_depth = !(channels.depth_read_next && cpu_is_intel());
   im.visibility_kept = outputs.keep_visibility || channels.fragments;
   stats.resolve_ms = elapsed_ms(start);
 

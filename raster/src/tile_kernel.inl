@@ -716,11 +716,11 @@ inline void resolve_tile(const TileView* view, const RasterTargets& targets,
 // ---- reduced resolve ----------------------------------------------------------------------
 
 // Where the reduced resolve reads full row fy from column fx on, as `depth` (the first pixel's
-// 1/w, or its linear depth when kLinearDepth) and `ids`: the frame's visibility buffer after the
-// tile stage (background where a tile was never drawn into) ...
+// 1/w) and `ids` (whose value `background` marks an undrawn pixel): the frame's visibility buffer
+// after the tile stage (background where a tile was never drawn into) ...
 struct VisibilityRows {
-  static constexpr bool kLinearDepth = false;
   const RasterTargets& targets;
+  std::uint32_t background = kBackgroundId;
   // False when the row segment lies in an untouched tile (all background).
   bool operator()(int fx, int fy, const float*& depth, const std::uint32_t*& ids) const {
     const std::size_t tile = static_cast<std::size_t>(fy / kTileSize) * targets.tiles_x +
@@ -734,17 +734,14 @@ struct VisibilityRows {
   }
 };
 
-// ... or, inside the tile task, the tile just rasterized: its ids from the scratch and its
-// linear depth as resolve_tile has just stored it (still in cache), which saves the reduction
-// the divisions resolve_tile made.
+// ... or, inside the tile task, the tile just rasterized, from its scratch (in L1/L2). Its linear
+// depth is computed again, by the same division as resolve_tile's: reading back what the resolve
+// stored would fetch it from memory, since the full depth plane is streamed past the cache.
 struct TileRows {
-  static constexpr bool kLinearDepth = true;
   const TileView& view;
-  const float* resolved_depth;  // the full G-buffer's depth plane, stride `width`
-  int width;
+  std::uint32_t background;  // background_payload
   bool operator()(int fx, int fy, const float*& depth, const std::uint32_t*& ids) const {
-    depth = resolved_depth + static_cast<std::size_t>(fy) * static_cast<std::size_t>(width) +
-            static_cast<std::size_t>(fx);
+    depth = view.inv_w + view.at(fx, fy);
     ids = view.ids + view.at(fx, fy);
     return true;
   }
@@ -765,7 +762,7 @@ inline void reduced_pixel(const Rows& rows, const FlatAttributes& attributes,
       const std::uint32_t* ids = nullptr;
       if (!rows(fx, fy, depth, ids)) continue;
       const std::uint32_t id = *ids;
-      const float z = Rows::kLinearDepth ? *depth : id == kBackgroundId ? 0.0f : 1.0f / *depth;
+      const float z = id == rows.background ? 0.0f : 1.0f / *depth;
       if (z > 0.0f && z < nearest) {
         nearest = z;
         chosen = id;
@@ -787,7 +784,7 @@ inline void reduced_group(const Rows& rows, const FlatAttributes& attributes,
   static_assert(kTileSize % (kFactor * kLanes) == 0);
   const int fx0 = kFactor * x0;
   const vfloat infinity = splat(__builtin_inff()), zero = splat(0.0f), one = splat(1.0f);
-  const vint background = splat_i(static_cast<std::int32_t>(kBackgroundId));
+  const vint background = splat_i(static_cast<std::int32_t>(rows.background));
   vfloat nearest = infinity;
   vint chosen = background;
   for (int fy = y_begin; fy < y_end; ++fy) {
@@ -798,11 +795,7 @@ inline void reduced_group(const Rows& rows, const FlatAttributes& attributes,
     for (int v = 0; v < kFactor; ++v) {
       const std::size_t at = static_cast<std::size_t>(v) * kLanes;
       const vint ids = load_i(reinterpret_cast<const std::int32_t*>(row_ids + at));
-      if constexpr (Rows::kLinearDepth) {
-        depth[v] = load(row_depth + at);
-      } else {
-        depth[v] = select(!(ids == background), one / load(row_depth + at), zero);
-      }
+      depth[v] = select(!(ids == background), one / load(row_depth + at), zero);
       id[v] = bitcast_f(ids);
     }
     vfloat pixel[kFactor], pixel_id[kFactor];  // [k]: the block's k-th pixel in this row
@@ -863,9 +856,8 @@ inline void resolve_reduced_row(const RasterTargets& targets, const FlatAttribut
 // The reduced pixels of tile (tx, ty) when the reduction is fused into the tile task: the
 // factor divides the tile and both image sides, so every block lies inside one tile. `view` is
 // null for a tile nothing was drawn into.
-inline void reduce_tile(const TileView* view, const float* resolved_depth, int width,
-                        const FlatAttributes& attributes, const ReducedOutputs& out, int tx,
-                        int ty) {
+inline void reduce_tile(const TileView* view, const FlatAttributes& attributes,
+                        const ReducedOutputs& out, int tx, int ty) {
   const int f = out.factor, per_tile = kTileSize / f;
   const int x_begin = tx * per_tile, y_begin = ty * per_tile;
   const int x_end = x_begin + per_tile < out.width ? x_begin + per_tile : out.width;
@@ -879,8 +871,8 @@ inline void reduce_tile(const TileView* view, const float* resolved_depth, int w
       }
       continue;
     }
-    reduced_span(TileRows{*view, resolved_depth, width}, attributes, out, y, x_begin, x_end, f * y,
-                 f * y + f);
+    reduced_span(TileRows{*view, background_payload(attributes)}, attributes, out, y, x_begin,
+                 x_end, f * y, f * y + f);
   }
 }
 
@@ -942,8 +934,10 @@ inline OutputPrefetch output_prefetch(const RasterTargets& targets, const Resolv
   const int x0 = tx * kTileSize, y0 = ty * kTileSize;
   const int cols = (x0 + kTileSize < width ? x0 + kTileSize : width) - x0;
   const int rows = (y0 + kTileSize < targets.height ? y0 + kTileSize : targets.height) - y0;
-  p.add(out.depth + static_cast<std::size_t>(y0) * width + x0, static_cast<std::size_t>(width),
-        rows, cols);
+  if (!out.stream_depth) {  // streamed lines need no fetch
+    p.add(out.depth + static_cast<std::size_t>(y0) * width + x0, static_cast<std::size_t>(width),
+          rows, cols);
+  }
   const ReducedOutputs& r = *out.reduced;
   const int f = r.factor, per_tile = kTileSize / f;
   const int rx = tx * per_tile, ry = ty * per_tile;
@@ -1093,7 +1087,7 @@ inline void raster_tile(const std::vector<Chunk>& chunks, int tx, int ty, Raster
   if (count == 0) {  // empty tiles cost nothing but writing their background
     resolve_tile(nullptr, targets, attributes, tx, ty, out);
     if (out.reduced != nullptr) {
-      reduce_tile(nullptr, out.depth, targets.width, attributes, *out.reduced, tx, ty);
+      reduce_tile(nullptr, attributes, *out.reduced, tx, ty);
     }
     return;
   }
@@ -1191,7 +1185,7 @@ inline void raster_tile(const std::vector<Chunk>& chunks, int tx, int ty, Raster
   // Resolved while the tile is still in cache.
   resolve_tile(&view, targets, attributes, tx, ty, out);
   if (out.reduced != nullptr) {
-    reduce_tile(&view, out.depth, targets.width, attributes, *out.reduced, tx, ty);
+    reduce_tile(&view, attributes, *out.reduced, tx, ty);
   }
   if (!kCountFragments && out.keep_visibility) {
     // The visibility buffer stays for Rasterizer::resolve_reduced. Streaming stores: the lines
