@@ -107,7 +107,7 @@ void Rasterizer::Impl::compose_instance(std::size_t i, const glm::dmat4& view,
     for (int col = 0; col < 4; ++col) {
       const double m = view[0][row] * w[col][0] + view[1][row] * w[col][1] +
                        view[2][row] * w[col][2] + view[3][row] * w[col][3];
-      matrices[12 * i + 4 * row + col] = static_cast<float>(m);
+      matrices[12 * i + static_cast<std::size_t>(4 * row + col)] = static_cast<float>(m);
     }
   }
   instances[i].mirrored = glm::determinant(glm::dmat3(w)) < 0.0;

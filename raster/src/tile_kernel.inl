@@ -582,10 +582,9 @@ struct ResolveRow {
   // read-for-ownership (-30% raster time on sponza at 1080p when they were 24 MB of floats; plain
   // stores of the 8 MB of codes still cost 1.6-2.9 ms of raster, NOTES).
   // Depth too, unless ResolveOutputs::stream_depth is off (its next reader gathers it, on a CPU
-  // where that was faster from cache, or the in-tile reduction reads it right back). The reduced
-  // planes never are (their tile rows are two lines; streaming them measured slower). Rows
-  // aligned to a whole vector (any width that is a multiple of 16, since the planes start on a
-  // cache line) take one store per vector.
+  // where that was measured faster from cache). The reduced planes never are (their tile rows are
+  // two lines; streaming them measured slower). Rows aligned to a whole vector (any width that is a
+  // multiple of 16, since the planes start on a cache line) take one store per vector.
   enum class Stream { kNo, k16, kVector };
   Stream stream_depth, stream_normals;
 };
@@ -881,9 +880,10 @@ inline void reduce_tile(const TileView* view, const FlatAttributes& attributes,
 // The cache lines a tile's resolve and reduction will store to with ordinary stores, fetched
 // for writing a few at a time while the tile's pieces are drawn, so that each line's
 // read-for-ownership overlaps the drawing instead of stalling the stores. Only when the tile
-// also fills a reduced G-buffer (full-resolution depth plus the reduced planes): sponza 1080p,
-// tiles −5 to −8% at half and quarter resolution; at full resolution, where the normals are
-// streamed and only depth would be fetched, it measured 4% slower (benchmarks/NOTES.md).
+// also fills a reduced G-buffer (the reduced planes, and full-resolution depth where it is not
+// streamed): sponza 1080p, tiles −5 to −8% at half and quarter resolution when depth was never
+// streamed; at full resolution, with only depth to fetch, it measured 4% slower on the Xeon and
+// slower than streaming depth on the Zen 5 (benchmarks/NOTES.md).
 class OutputPrefetch {
  public:
   // `stride` and `row_values` count 4-byte values (floats or normal codes).
