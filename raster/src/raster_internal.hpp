@@ -120,7 +120,8 @@ struct alignas(64) Chunk {
   // Per setup, its FaceSource (written only in frames whose SetupFrame::attributes is set).
   std::vector<FaceSource> faces;
   // Per setup, its attributes, computed right after the chunk's setup while its vertices are in
-  // cache (then copied into FlatAttributes at the chunk's first_id).
+  // cache. Frames that keep piece ids copy them into FlatAttributes at the chunk's first_id;
+  // frames whose tiles store normal codes read `normals` directly.
   std::vector<std::uint32_t> normals, materials;
   std::vector<std::uint32_t> bin_start;
   std::vector<std::uint32_t> bin_items;

@@ -1060,19 +1060,27 @@ inline void order_tile_pieces(const std::vector<Chunk>& chunks, std::size_t coun
   for (std::size_t i = 0; i < count; ++i) in[high[offset(out[i]) >> 8]++] = out[i];
 }
 
+// The chunk and chunk-local index of an order entry (key << 48 | chunk << 16 | local).
+inline const Chunk& piece_chunk(const std::vector<Chunk>& chunks, std::uint64_t entry) {
+  return chunks[(entry >> 16) & 0xFFFFFFFFu];
+}
+inline std::uint32_t piece_local(std::uint64_t entry) {
+  return static_cast<std::uint32_t>(entry & 0xFFFF);
+}
 inline const TriangleSetup& piece_setup(const std::vector<Chunk>& chunks, std::uint64_t entry) {
-  return chunks[(entry >> 16) & 0xFFFFFFFFu].setups[entry & 0xFFFF];
+  return piece_chunk(chunks, entry).setups[piece_local(entry)];
 }
 inline std::uint32_t piece_id(const std::vector<Chunk>& chunks, std::uint64_t entry) {
-  return chunks[(entry >> 16) & 0xFFFFFFFFu].first_id + static_cast<std::uint32_t>(entry & 0xFFFF);
+  return piece_chunk(chunks, entry).first_id + piece_local(entry);
+}
+// The piece's normal code, in frames that compute attributes.
+inline const std::uint32_t& piece_normal(const std::vector<Chunk>& chunks, std::uint64_t entry) {
+  return piece_chunk(chunks, entry).normals[piece_local(entry)];
 }
 // What the piece writes to the tile's id plane: its id, or its normal code (payload_is_normal).
 inline std::uint32_t piece_payload(const std::vector<Chunk>& chunks, std::uint64_t entry,
                                    const FlatAttributes& attributes) {
-  if (attributes.payload_is_normal) {
-    return chunks[(entry >> 16) & 0xFFFFFFFFu].normals[entry & 0xFFFF];
-  }
-  return piece_id(chunks, entry);
+  return attributes.payload_is_normal ? piece_normal(chunks, entry) : piece_id(chunks, entry);
 }
 
 template <bool kCountFragments>
@@ -1150,10 +1158,7 @@ inline void raster_tile(const std::vector<Chunk>& chunks, int tx, int ty, Raster
     if (k + ahead < count) {
       const auto* next = reinterpret_cast<const char*>(&piece_setup(chunks, order[k + ahead]));
       __builtin_prefetch(next);
-      if (attributes.payload_is_normal) {
-        const std::uint64_t e = order[k + ahead];
-        __builtin_prefetch(chunks[(e >> 16) & 0xFFFFFFFFu].normals.data() + (e & 0xFFFF));
-      }
+      if (attributes.payload_is_normal) __builtin_prefetch(&piece_normal(chunks, order[k + ahead]));
     }
     const TriangleSetup& t = piece_setup(chunks, order[k]);
     const int x0 = t.min_x > tile_x0 ? t.min_x : tile_x0;
