@@ -599,6 +599,55 @@ TEST_CASE(
   }
 }
 
+TEST_CASE("direction codes: any length encodes within 1e-4 rad, and like encode_normal",
+          "[raster][normals]") {
+  const auto angle = [](glm::dvec3 a, glm::dvec3 b) {
+    return std::atan2(glm::length(glm::cross(a, b)), glm::dot(a, b));
+  };
+  std::mt19937 rng(11);
+  std::normal_distribution<double> gauss;
+  std::uniform_real_distribution<double> exponent(-140.0, 140.0);
+  double worst = 0.0;
+  int unlike_encode_normal = 0, far_from_encode_normal = 0;
+  const int count = 100000;
+  for (int i = 0; i < count; ++i) {
+    glm::dvec3 d(gauss(rng), gauss(rng), gauss(rng));
+    if (i % 4 == 1) d.z *= 1e-9;  // grazing
+    if (glm::length(d) < 1e-3) continue;
+    const glm::dvec3 unit = glm::normalize(d);
+    d *= std::pow(2.0, exponent(rng));  // face normals' lengths are areas: any magnitude
+    const std::uint32_t code = encode_direction(d);
+    REQUIRE(code != kNoNormal);
+    worst = std::max(worst, angle(unit, glm::dvec3(decode_normal(code))));
+    // Both round to the same 16-bit grid, so the codes differ by at most a step per half-word.
+    const std::uint32_t normal_code = encode_normal(glm::vec3(unit));
+    if (code != normal_code) {
+      ++unlike_encode_normal;
+      const int du = static_cast<std::int16_t>(code & 0xFFFF) -
+                     static_cast<std::int16_t>(normal_code & 0xFFFF);
+      const int dv =
+          static_cast<std::int16_t>(code >> 16) - static_cast<std::int16_t>(normal_code >> 16);
+      far_from_encode_normal += std::abs(du) > 1 || std::abs(dv) > 1;
+    }
+  }
+  INFO("worst angle " << worst << " rad; " << unlike_encode_normal << " of " << count
+                      << " codes differ from encode_normal(normalize(d))");
+  CHECK(worst < 1e-4);
+  CHECK(far_from_encode_normal == 0);
+  CHECK(unlike_encode_normal < count / 100);
+  // The axes, at any length, and degenerate input as encode_normal has it.
+  for (const double scale : {1e-300, 1.0, 1e300}) {
+    CHECK(encode_direction(glm::dvec3(0, 0, -scale)) == encode_normal({0, 0, -1}));
+    CHECK(encode_direction(glm::dvec3(scale, 0, 0)) == encode_normal({1, 0, 0}));
+  }
+  const double nan = std::numeric_limits<double>::quiet_NaN();
+  const double inf = std::numeric_limits<double>::infinity();
+  const std::uint32_t up = encode_normal({0, 0, 1});
+  CHECK(encode_direction(glm::dvec3(0.0)) == up);
+  CHECK(encode_direction(glm::dvec3(nan, 0, 1)) == up);
+  CHECK(encode_direction(glm::dvec3(inf, 0, 0)) == up);
+}
+
 TEST_CASE("normal codes: round trip within 1e-4 rad, unit decodes, background and garbage codes",
           "[raster][normals]") {
   // The angle between two directions, from double products of the float components: atan2 of

@@ -102,15 +102,12 @@ Soup layered_soup(unsigned seed, bool planes = true) {
   return soup;
 }
 
-// The face normal setup computes (view = world here: the camera sits at the origin).
-glm::vec3 face_normal(const glm::vec3* c) {
+// The code of the face normal setup computes (view = world here: the camera sits at the origin):
+// the cross product in double, turned to face the eye, encoded without normalising.
+std::uint32_t face_normal_code(const glm::vec3* c) {
   const glm::dvec3 p0(c[0]), p1(c[1]), p2(c[2]);
-  glm::dvec3 n = glm::cross(p1 - p0, p2 - p0);
-  const double length = glm::length(n);
-  // As the rasterizer's attribute kernel: one division, three products.
-  n = (length > 0.0 && std::isfinite(length)) ? n * (1.0 / length) : glm::dvec3(0, 0, 1);
-  if (glm::dot(n, -p0) < 0.0) n = -n;
-  return glm::vec3(n);
+  const glm::dvec3 n = glm::cross(p1 - p0, p2 - p0);
+  return encode_direction(glm::dot(n, p0) > 0.0 ? -n : n);
 }
 
 }  // namespace
@@ -415,9 +412,8 @@ TEST_CASE("resolved normals and materials are those of the triangle at each pixe
         ++mismatches;
         continue;
       }
-      const glm::vec3 n = face_normal(&soup.corners[3 * static_cast<std::size_t>(m)]);
       // The resolve stores the code of exactly this normal.
-      mismatches += g.normal[i] != encode_normal(n);
+      mismatches += g.normal[i] != face_normal_code(&soup.corners[3 * static_cast<std::size_t>(m)]);
     }
     REQUIRE(mismatches == 0);
   }

@@ -319,7 +319,7 @@ inline void store_rows8(float* p, std::size_t /*stride*/, vmask m, vfloat a) {
 
 // ---- doubles: the kLanes lanes of a vfloat as two halves of 4 (lane i here is lane i there) ----
 // For kernels that need double precision per lane (the face normals); every operation rounds as
-// its scalar twin does (IEEE add, mul, div and sqrt; float <-> double conversions in the MXCSR
+// its scalar twin does (IEEE add, mul and div; float <-> double conversions in the MXCSR
 // rounding mode; ordered quiet compares).
 struct vdouble {
   __m256d lo, hi;
@@ -355,8 +355,9 @@ inline vdouble operator-(vdouble a) {  // flips the sign bit, as scalar negation
   const __m256d sign = _mm256_set1_pd(-0.0);
   return {_mm256_xor_pd(a.lo, sign), _mm256_xor_pd(a.hi, sign)};
 }
-inline vdouble sqrt(vdouble a) {
-  return {_mm256_sqrt_pd(a.lo), _mm256_sqrt_pd(a.hi)};
+inline vdouble abs(vdouble a) {  // clears the sign bit, as std::fabs does
+  const __m256d sign = _mm256_set1_pd(-0.0);
+  return {_mm256_andnot_pd(sign, a.lo), _mm256_andnot_pd(sign, a.hi)};
 }
 inline vdmask operator>(vdouble a, vdouble b) {
   return {_mm256_cmp_pd(a.lo, b.lo, _CMP_GT_OQ), _mm256_cmp_pd(a.hi, b.hi, _CMP_GT_OQ)};

@@ -299,7 +299,7 @@ inline void store_rows8(float* p, std::size_t stride, vmask m, vfloat a) {
 
 // ---- doubles: the kLanes lanes of a vfloat as two halves of 8 (lane i here is lane i there) ----
 // For kernels that need double precision per lane (the face normals); every operation rounds as
-// its scalar twin does (IEEE add, mul, div and sqrt; float <-> double conversions in the MXCSR
+// its scalar twin does (IEEE add, mul and div; float <-> double conversions in the MXCSR
 // rounding mode; ordered quiet compares).
 struct vdouble {
   __m512d lo, hi;
@@ -335,8 +335,8 @@ inline vdouble operator-(vdouble a) {  // flips the sign bit, as scalar negation
   const __m512d sign = _mm512_set1_pd(-0.0);
   return {_mm512_xor_pd(a.lo, sign), _mm512_xor_pd(a.hi, sign)};
 }
-inline vdouble sqrt(vdouble a) {
-  return {_mm512_sqrt_pd(a.lo), _mm512_sqrt_pd(a.hi)};
+inline vdouble abs(vdouble a) {  // clears the sign bit, as std::fabs does
+  return {_mm512_abs_pd(a.lo), _mm512_abs_pd(a.hi)};
 }
 inline vdmask operator>(vdouble a, vdouble b) {
   return {_mm512_cmp_pd_mask(a.lo, b.lo, _CMP_GT_OQ), _mm512_cmp_pd_mask(a.hi, b.hi, _CMP_GT_OQ)};

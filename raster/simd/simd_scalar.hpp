@@ -415,9 +415,9 @@ inline vdouble operator-(vdouble a) {
   SOFTAO_LANES r.v[i] = -a.v[i];
   return r;
 }
-inline vdouble sqrt(vdouble a) {
+inline vdouble abs(vdouble a) {
   vdouble r;
-  SOFTAO_LANES r.v[i] = std::sqrt(a.v[i]);
+  SOFTAO_LANES r.v[i] = std::fabs(a.v[i]);
   return r;
 }
 inline vdmask operator>(vdouble a, vdouble b) {

@@ -36,6 +36,12 @@ std::uint32_t encode_normal(const glm::vec3& n) {
   return static_cast<std::uint32_t>(code.v[0]);
 }
 
+std::uint32_t encode_direction(const glm::dvec3& d) {
+  using namespace simd_scalar;
+  const vint code = normal_code_scalar::encode_directions(splat_d(d.x), splat_d(d.y), splat_d(d.z));
+  return static_cast<std::uint32_t>(code.v[0]);
+}
+
 glm::vec3 decode_normal(std::uint32_t code) {
   glm::vec3 n;
   normal_code_scalar::decode(&code, 1, &n.x);

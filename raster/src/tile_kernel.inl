@@ -83,7 +83,7 @@ inline void face_attributes(const VertexBuffer& vertices, const FaceSource* face
   const float* const x = vertices.x.data();
   const float* const y = vertices.y.data();
   const float* const z = vertices.z.data();
-  const vdouble zero = splat_d(0.0), one = splat_d(1.0);
+  const vdouble zero = splat_d(0.0);
   for (std::size_t i = 0; i < count; i += kLanes) {
     const int n =
         static_cast<int>(count - i < static_cast<std::size_t>(kLanes) ? count - i : kLanes);
@@ -101,21 +101,13 @@ inline void face_attributes(const VertexBuffer& vertices, const FaceSource* face
     const vdouble by = to_double(gather(y, v2, active)) - p0y;
     const vdouble bz = to_double(gather(z, v2, active)) - p0z;
     vdouble nx = ay * bz - by * az, ny = az * bx - bz * ax, nz = ax * by - bx * ay;
-    const vdouble length = sqrt(nx * nx + ny * ny + nz * nz);
-    const vdmask usable = (length > zero) & is_finite(length);
-    // One division and three products, not three divisions: the divider is this loop's
-    // bottleneck (a 16-lane double division costs ~20 cycles), and the two differ by at most an
-    // ulp of double, far below the float the record keeps.
-    const vdouble inverse = one / length;
-    nx = select(usable, nx * inverse, zero);
-    ny = select(usable, ny * inverse, zero);
-    nz = select(usable, nz * inverse, one);
     // Facing away: dot(n, -p0) < 0, i.e. dot(n, p0) > 0 (negating every product negates the sum).
     const vdmask away = (nx * p0x + ny * p0y + nz * p0z) > zero;
     nx = select(away, -nx, nx);
     ny = select(away, -ny, ny);
     nz = select(away, -nz, nz);
-    const vint code = encode_normals(to_float(nx), to_float(ny), to_float(nz));
+    // Not normalised: the octahedral code divides by the L1 norm itself (encode_directions).
+    const vint code = encode_directions(nx, ny, nz);
     store_masked_i(reinterpret_cast<std::int32_t*>(normals + i), active, code);
     if (materials != nullptr) {
       store_masked_i(reinterpret_cast<std::int32_t*>(materials + i), active,

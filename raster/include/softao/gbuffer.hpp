@@ -27,6 +27,11 @@ inline constexpr std::uint32_t kNoNormal = 0x80008000u;
 // code of (0, 0, 1); the result is never kNoNormal.
 std::uint32_t encode_normal(const glm::vec3& n);
 
+// The code of direction d, of any length, exactly as the rasterizer stores a face normal (d is the
+// cross product of its edges in double, turned to face the camera): d / (|x| + |y| + |z|) rounded
+// once to float, without normalising first. A zero or non-finite d gives the code of (0, 0, 1).
+std::uint32_t encode_direction(const glm::dvec3& d);
+
 // The unit normal of `code`, exactly as the AO and shading passes decode it; (0, 0, 0) for
 // kNoNormal.
 glm::vec3 decode_normal(std::uint32_t code);
