@@ -323,6 +323,15 @@ inline vint gather_i(const std::int32_t* base, vint idx, vmask active) {
   SOFTAO_LANES r.v[i] = active.v[i] ? base[idx.v[i]] : 0;
   return r;
 }
+// The four 32-bit fields of kLanes consecutive 16-byte records at p, one vector per field.
+inline void load_fields4_i(const std::int32_t* p, vint& f0, vint& f1, vint& f2, vint& f3) {
+  SOFTAO_LANES {
+    f0.v[i] = p[4 * i];
+    f1.v[i] = p[4 * i + 1];
+    f2.v[i] = p[4 * i + 2];
+    f3.v[i] = p[4 * i + 3];
+  }
+}
 inline float lane(vfloat a, int i) {
   return a.v[i];
 }

@@ -89,8 +89,15 @@ inline void face_attributes(const VertexBuffer& vertices, const FaceSource* face
         static_cast<int>(count - i < static_cast<std::size_t>(kLanes) ? count - i : kLanes);
     const vmask active = mask_first(n);
     const auto* face = reinterpret_cast<const std::int32_t*>(faces + i);
-    const vint v0 = gather_i(face, lane4, active), v1 = gather_i(face + 1, lane4, active);
-    const vint v2 = gather_i(face + 2, lane4, active);
+    vint v0, v1, v2, material;
+    if (n == kLanes) {
+      load_fields4_i(face, v0, v1, v2, material);
+    } else {  // the last group: gathers, which read no record past the chunk's
+      v0 = gather_i(face, lane4, active);
+      v1 = gather_i(face + 1, lane4, active);
+      v2 = gather_i(face + 2, lane4, active);
+      material = gather_i(face + 3, lane4, active);
+    }
     const vdouble p0x = to_double(gather(x, v0, active));
     const vdouble p0y = to_double(gather(y, v0, active));
     const vdouble p0z = to_double(gather(z, v0, active));
@@ -110,8 +117,7 @@ inline void face_attributes(const VertexBuffer& vertices, const FaceSource* face
     const vint code = encode_directions(nx, ny, nz);
     store_masked_i(reinterpret_cast<std::int32_t*>(normals + i), active, code);
     if (materials != nullptr) {
-      store_masked_i(reinterpret_cast<std::int32_t*>(materials + i), active,
-                     gather_i(face + 3, lane4, active));
+      store_masked_i(reinterpret_cast<std::int32_t*>(materials + i), active, material);
     }
   }
 }
