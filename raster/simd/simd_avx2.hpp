@@ -261,6 +261,41 @@ inline void load_fields4_i(const std::int32_t* p, vint& f0, vint& f1, vint& f2, 
   f2.v = _mm256_unpacklo_epi64(hi01, hi23);
   f3.v = _mm256_unpackhi_epi64(hi01, hi23);
 }
+// kLanes records of 8 floats at p (32-byte aligned), record i from lane i of f[0..7]: an 8×8
+// transpose and one whole-record store each.
+inline void store_records8(float* p, const vfloat (&f)[8]) {
+  const __m256 t0 = _mm256_unpacklo_ps(f[0].v, f[1].v), t1 = _mm256_unpackhi_ps(f[0].v, f[1].v);
+  const __m256 t2 = _mm256_unpacklo_ps(f[2].v, f[3].v), t3 = _mm256_unpackhi_ps(f[2].v, f[3].v);
+  const __m256 t4 = _mm256_unpacklo_ps(f[4].v, f[5].v), t5 = _mm256_unpackhi_ps(f[4].v, f[5].v);
+  const __m256 t6 = _mm256_unpacklo_ps(f[6].v, f[7].v), t7 = _mm256_unpackhi_ps(f[6].v, f[7].v);
+  // Fields 0-3 (u0-u3) and 4-7 (u4-u7) of records (0 | 4), (1 | 5), (2 | 6), (3 | 7).
+  const __m256 u[8] = {_mm256_shuffle_ps(t0, t2, 0x44), _mm256_shuffle_ps(t0, t2, 0xEE),
+                       _mm256_shuffle_ps(t1, t3, 0x44), _mm256_shuffle_ps(t1, t3, 0xEE),
+                       _mm256_shuffle_ps(t4, t6, 0x44), _mm256_shuffle_ps(t4, t6, 0xEE),
+                       _mm256_shuffle_ps(t5, t7, 0x44), _mm256_shuffle_ps(t5, t7, 0xEE)};
+  for (int r = 0; r < 4; ++r) {
+    _mm256_store_ps(p + 8 * r, _mm256_permute2f128_ps(u[r], u[r + 4], 0x20));
+    _mm256_store_ps(p + 8 * (r + 4), _mm256_permute2f128_ps(u[r], u[r + 4], 0x31));
+  }
+}
+// Floats 0-3 at base + stride · idx[i] into lane i of f0-f3: a 16-byte load per lane and a
+// transpose, rather than four gathers.
+inline void load_records4(const float* base, int stride, vint idx, vfloat& f0, vfloat& f1,
+                          vfloat& f2, vfloat& f3) {
+  alignas(32) std::int32_t at[8];
+  _mm256_store_si256(reinterpret_cast<__m256i*>(at), idx.v);
+  const auto rec = [&](int l) { return _mm_loadu_ps(base + std::ptrdiff_t{stride} * at[l]); };
+  const __m256 r04 = _mm256_insertf128_ps(_mm256_castps128_ps256(rec(0)), rec(4), 1);
+  const __m256 r15 = _mm256_insertf128_ps(_mm256_castps128_ps256(rec(1)), rec(5), 1);
+  const __m256 r26 = _mm256_insertf128_ps(_mm256_castps128_ps256(rec(2)), rec(6), 1);
+  const __m256 r37 = _mm256_insertf128_ps(_mm256_castps128_ps256(rec(3)), rec(7), 1);
+  const __m256 lo01 = _mm256_unpacklo_ps(r04, r15), lo23 = _mm256_unpacklo_ps(r26, r37);
+  const __m256 hi01 = _mm256_unpackhi_ps(r04, r15), hi23 = _mm256_unpackhi_ps(r26, r37);
+  f0.v = _mm256_castpd_ps(_mm256_unpacklo_pd(_mm256_castps_pd(lo01), _mm256_castps_pd(lo23)));
+  f1.v = _mm256_castpd_ps(_mm256_unpackhi_pd(_mm256_castps_pd(lo01), _mm256_castps_pd(lo23)));
+  f2.v = _mm256_castpd_ps(_mm256_unpacklo_pd(_mm256_castps_pd(hi01), _mm256_castps_pd(hi23)));
+  f3.v = _mm256_castpd_ps(_mm256_unpackhi_pd(_mm256_castps_pd(hi01), _mm256_castps_pd(hi23)));
+}
 inline float lane(vfloat a, int i) {
   alignas(32) float t[8];
   _mm256_store_ps(t, a.v);

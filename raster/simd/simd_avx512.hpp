@@ -274,6 +274,51 @@ inline void load_fields4_i(const std::int32_t* p, vint& f0, vint& f1, vint& f2, 
   f2.v = _mm512_shuffle_i64x2(ab23, cd23, 0x44);
   f3.v = _mm512_shuffle_i64x2(ab23, cd23, 0xEE);
 }
+// kLanes records of 8 floats at p (32-byte aligned), record i from lane i of f[0..7]: the AVX2
+// 8×8 transpose on each half of the lanes, and one whole-record store each.
+inline void store_records8(float* p, const vfloat (&f)[8]) {
+  for (int half = 0; half < 2; ++half) {
+    __m256 g[8];
+    for (int k = 0; k < 8; ++k) {
+      g[k] = half == 0 ? _mm512_castps512_ps256(f[k].v) : _mm512_extractf32x8_ps(f[k].v, 1);
+    }
+    const __m256 t0 = _mm256_unpacklo_ps(g[0], g[1]), t1 = _mm256_unpackhi_ps(g[0], g[1]);
+    const __m256 t2 = _mm256_unpacklo_ps(g[2], g[3]), t3 = _mm256_unpackhi_ps(g[2], g[3]);
+    const __m256 t4 = _mm256_unpacklo_ps(g[4], g[5]), t5 = _mm256_unpackhi_ps(g[4], g[5]);
+    const __m256 t6 = _mm256_unpacklo_ps(g[6], g[7]), t7 = _mm256_unpackhi_ps(g[6], g[7]);
+    const __m256 u[8] = {_mm256_shuffle_ps(t0, t2, 0x44), _mm256_shuffle_ps(t0, t2, 0xEE),
+                         _mm256_shuffle_ps(t1, t3, 0x44), _mm256_shuffle_ps(t1, t3, 0xEE),
+                         _mm256_shuffle_ps(t4, t6, 0x44), _mm256_shuffle_ps(t4, t6, 0xEE),
+                         _mm256_shuffle_ps(t5, t7, 0x44), _mm256_shuffle_ps(t5, t7, 0xEE)};
+    float* q = p + 64 * half;
+    for (int r = 0; r < 4; ++r) {
+      _mm256_store_ps(q + 8 * r, _mm256_permute2f128_ps(u[r], u[r + 4], 0x20));
+      _mm256_store_ps(q + 8 * (r + 4), _mm256_permute2f128_ps(u[r], u[r + 4], 0x31));
+    }
+  }
+}
+// Floats 0-3 at base + stride · idx[i] into lane i of f0-f3: a 16-byte load per lane and a
+// transpose within each 128-bit lane, rather than four gathers.
+inline void load_records4(const float* base, int stride, vint idx, vfloat& f0, vfloat& f1,
+                          vfloat& f2, vfloat& f3) {
+  alignas(64) std::int32_t at[16];
+  _mm512_store_si512(at, idx.v);
+  const auto rec = [&](int l) { return _mm_loadu_ps(base + std::ptrdiff_t{stride} * at[l]); };
+  // a holds records 0, 4, 8, 12 in its 128-bit lanes; b 1, 5, 9, 13; c 2, 6, ...; d 3, 7, ...
+  __m512 q[4];
+  for (int k = 0; k < 4; ++k) {
+    __m512 v = _mm512_castps128_ps512(rec(k));
+    v = _mm512_insertf32x4(v, rec(k + 4), 1);
+    v = _mm512_insertf32x4(v, rec(k + 8), 2);
+    q[k] = _mm512_insertf32x4(v, rec(k + 12), 3);
+  }
+  const __m512 lo01 = _mm512_unpacklo_ps(q[0], q[1]), lo23 = _mm512_unpacklo_ps(q[2], q[3]);
+  const __m512 hi01 = _mm512_unpackhi_ps(q[0], q[1]), hi23 = _mm512_unpackhi_ps(q[2], q[3]);
+  f0.v = _mm512_castpd_ps(_mm512_unpacklo_pd(_mm512_castps_pd(lo01), _mm512_castps_pd(lo23)));
+  f1.v = _mm512_castpd_ps(_mm512_unpackhi_pd(_mm512_castps_pd(lo01), _mm512_castps_pd(lo23)));
+  f2.v = _mm512_castpd_ps(_mm512_unpacklo_pd(_mm512_castps_pd(hi01), _mm512_castps_pd(hi23)));
+  f3.v = _mm512_castpd_ps(_mm512_unpackhi_pd(_mm512_castps_pd(hi01), _mm512_castps_pd(hi23)));
+}
 inline float lane(vfloat a, int i) {
   alignas(64) float t[kLanes];
   _mm512_store_ps(t, a.v);

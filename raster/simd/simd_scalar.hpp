@@ -332,6 +332,23 @@ inline void load_fields4_i(const std::int32_t* p, vint& f0, vint& f1, vint& f2, 
     f3.v[i] = p[4 * i + 3];
   }
 }
+// kLanes records of 8 floats at p, record i from lane i of f[0..7].
+inline void store_records8(float* p, const vfloat (&f)[8]) {
+  SOFTAO_LANES {
+    for (int k = 0; k < 8; ++k) p[8 * i + k] = f[k].v[i];
+  }
+}
+// Floats 0-3 at base + stride · idx[i] into lane i of f0-f3.
+inline void load_records4(const float* base, int stride, vint idx, vfloat& f0, vfloat& f1,
+                          vfloat& f2, vfloat& f3) {
+  SOFTAO_LANES {
+    const float* r = base + std::ptrdiff_t{stride} * idx.v[i];
+    f0.v[i] = r[0];
+    f1.v[i] = r[1];
+    f2.v[i] = r[2];
+    f3.v[i] = r[3];
+  }
+}
 inline float lane(vfloat a, int i) {
   return a.v[i];
 }

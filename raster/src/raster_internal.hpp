@@ -70,12 +70,24 @@ struct ScreenMapping {
 
 // Transformed vertices, planar. X/Y are snapped sub-pixel coordinates (valid when the outcode has
 // neither kBehindNear nor kOutsideGuard), inv_w = 1/w is what the depth buffer stores.
+// One transformed vertex in 32 bytes: first what setup reads of every vertex (the snapped screen
+// position, 1/w and the outcode), then the view-space position, which only the attribute kernel
+// and clipping read. One record rather than seven planes: setup touches one line per vertex, not
+// four, and the attribute kernel finds the records setup has just brought into cache.
+struct alignas(32) VertexRecord {
+  std::int32_t sx, sy;  // sub-pixel units
+  float inv_w;
+  std::int32_t outcode;
+  float x, y, z;  // view space
+  float unused;
+};
+static_assert(sizeof(VertexRecord) == 8 * sizeof(float));
+// Float offsets in a record, for the kernels' whole-record loads and stores.
+inline constexpr int kRecordFloats = 8, kRecordViewX = 4;
+
 struct VertexBuffer {
-  std::vector<float> x, y, z;  // view space
-  std::vector<std::int32_t> sx, sy;
-  std::vector<float> inv_w;
-  std::vector<std::int32_t> outcode;
-  void resize(std::size_t n);
+  std::vector<VertexRecord> records;
+  void resize(std::size_t n) { records.resize(n); }
 };
 
 // Everything the tile kernel needs of one (piece of a) triangle, in one cache line: 64-aligned

@@ -12,18 +12,6 @@ namespace softao {
 
 using namespace raster;
 
-namespace raster {
-void VertexBuffer::resize(std::size_t n) {
-  x.resize(n);
-  y.resize(n);
-  z.resize(n);
-  sx.resize(n);
-  sy.resize(n);
-  inv_w.resize(n);
-  outcode.resize(n);
-}
-}  // namespace raster
-
 namespace {
 
 constexpr double kPi = 3.14159265358979323846;

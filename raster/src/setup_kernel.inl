@@ -93,13 +93,7 @@ class ChunkBuilder {
   ChunkBuilder(const SetupFrame& frame, Chunk& chunk)
       : chunk_(chunk),
         mapping_(frame.mapping),
-        x_(frame.vertices->x.data()),
-        y_(frame.vertices->y.data()),
-        z_(frame.vertices->z.data()),
-        sx_(frame.vertices->sx.data()),
-        sy_(frame.vertices->sy.data()),
-        inv_w_(frame.vertices->inv_w.data()),
-        outcode_(frame.vertices->outcode.data()),
+        vertex_(frame.vertices->records.data()),
         last_x_(frame.width - 1),
         last_y_(frame.height - 1),
         tiles_x_(frame.tiles_x),
@@ -147,7 +141,8 @@ class ChunkBuilder {
     const VertexIds ids{{instance.first_vertex + index[0], instance.first_vertex + index[1],
                          instance.first_vertex + index[2]}};
     const std::size_t* i = ids.v;
-    const std::int32_t c0 = outcode_[i[0]], c1 = outcode_[i[1]], c2 = outcode_[i[2]];
+    const VertexRecord &r0 = vertex_[i[0]], &r1 = vertex_[i[1]], &r2 = vertex_[i[2]];
+    const std::int32_t c0 = r0.outcode, c1 = r1.outcode, c2 = r2.outcode;
     const std::int32_t any = c0 | c1 | c2;
     if (any & kNonFinite) {
       ++dropped_;
@@ -159,9 +154,7 @@ class ChunkBuilder {
       return;
     }
     if ((any & (kBehindNear | kOutsideGuard)) == 0) {
-      const ScreenVertex s0{sx_[i[0]], sy_[i[0]], inv_w_[i[0]]};
-      const ScreenVertex s1{sx_[i[1]], sy_[i[1]], inv_w_[i[1]]};
-      const ScreenVertex s2{sx_[i[2]], sy_[i[2]], inv_w_[i[2]]};
+      const ScreenVertex s0 = screen_vertex(r0), s1 = screen_vertex(r1), s2 = screen_vertex(r2);
       const std::int64_t area = signed_area(s0, s1, s2);
       if (area == 0) {
         ++dropped_;
@@ -185,7 +178,10 @@ class ChunkBuilder {
            static_cast<std::int64_t>(c.x - a.x) * (b.y - a.y);
   }
 
-  glm::dvec3 view_position(std::size_t i) const { return {x_[i], y_[i], z_[i]}; }
+  static ScreenVertex screen_vertex(const VertexRecord& r) { return {r.sx, r.sy, r.inv_w}; }
+  glm::dvec3 view_position(std::size_t i) const {
+    return {vertex_[i].x, vertex_[i].y, vertex_[i].z};
+  }
 
   // Rare (a vertex behind the near plane or outside the guard band): kept out of the hot loop.
   [[gnu::noinline]] void clipped_triangle(const InstanceState& instance, VertexIds ids) {
@@ -232,8 +228,8 @@ class ChunkBuilder {
     ScreenVertex s[16];
     for (int k = 0; k < n; ++k) {
       const int o = poly[k].original;
-      if (o >= 0 && (outcode_[i[o]] & (kBehindNear | kOutsideGuard)) == 0) {
-        s[k] = {sx_[i[o]], sy_[i[o]], inv_w_[i[o]]};  // exactly as its unclipped neighbours
+      if (o >= 0 && (vertex_[i[o]].outcode & (kBehindNear | kOutsideGuard)) == 0) {
+        s[k] = screen_vertex(vertex_[i[o]]);  // exactly as its unclipped neighbours
       } else {
         const double sx = poly[k].x / poly[k].w * hw + hw, sy = hh - poly[k].y / poly[k].w * hh;
         s[k] = {static_cast<std::int32_t>(std::llround(sx * kSubpixel)),
@@ -427,13 +423,7 @@ class ChunkBuilder {
   Chunk& chunk_;
   const ScreenMapping mapping_;
   // The vertex planes, looked up once per chunk rather than through the vectors per triangle.
-  const float* const x_;
-  const float* const y_;
-  const float* const z_;
-  const std::int32_t* const sx_;
-  const std::int32_t* const sy_;
-  const float* const inv_w_;
-  const std::int32_t* const outcode_;
+  const VertexRecord* const vertex_;
   const std::int32_t last_x_, last_y_;  // the image's last pixel column and row
   const int tiles_x_;
   const bool attributes_;

@@ -10,7 +10,8 @@
 
 // ---- vertex transform -----------------------------------------------------------------------
 
-// 8 vertices at a time: view = M·p, then clip-space outcodes, 1/w and snapped screen position.
+// 8 vertices at a time: view = M·p, then clip-space outcodes, 1/w and snapped screen position,
+// stored as whole VertexRecords (an 8×8 transpose per 8 vertices).
 inline void transform_vertices(const float* positions, std::size_t count, const float* m,
                                const ScreenMapping& map, VertexBuffer& out, std::size_t out_begin) {
   const vint lane3 = iota_i() * splat_i(3);
@@ -59,30 +60,38 @@ inline void transform_vertices(const float* positions, std::size_t count, const 
     code = code | select(outside_guard, splat_i(kOutsideGuard), splat_i(0));
     code = code | select(!finite, splat_i(kNonFinite), splat_i(0));
 
-    const std::size_t o = out_begin + i;
-    // Masked stores: the tail must not touch the next instance's vertices (another task's).
-    store_masked(out.x.data() + o, active, vx);
-    store_masked(out.y.data() + o, active, vy);
-    store_masked(out.z.data() + o, active, vz);
-    store_masked(out.inv_w.data() + o, active, inv_w);
-    store_masked_i(out.sx.data() + o, active, to_int_trunc(select(finite, sx_sub, splat(0.0f))));
-    store_masked_i(out.sy.data() + o, active, to_int_trunc(select(finite, sy_sub, splat(0.0f))));
-    store_masked_i(out.outcode.data() + o, active, code);
+    // In VertexRecord's field order.
+    const vfloat fields[kRecordFloats] = {
+        bitcast_f(to_int_trunc(select(finite, sx_sub, splat(0.0f)))),
+        bitcast_f(to_int_trunc(select(finite, sy_sub, splat(0.0f)))),
+        inv_w,
+        bitcast_f(code),
+        vx,
+        vy,
+        vz,
+        splat(0.0f)};
+    VertexRecord* o = out.records.data() + out_begin + i;
+    if (n == kLanes) {
+      store_records8(reinterpret_cast<float*>(o), fields);
+    } else {  // the tail must not touch the next instance's vertices (another task's)
+      alignas(64) VertexRecord tail[kLanes];
+      store_records8(reinterpret_cast<float*>(tail), fields);
+      std::memcpy(o, tail, static_cast<std::size_t>(n) * sizeof(VertexRecord));
+    }
   }
 }
 
 // Face attributes of `count` pieces: per piece the code of its triangle's view-space face normal,
-// unit and turned to face the eye (the origin), and (materials non-null) its material id. In double
-// from the float view-space vertices, in glm's operation order for cross, dot and length, scaled by
-// 1 / length (as the tests' reference computes it), with only lane-exact operations, so all paths
-// write the same bits. A degenerate cross product gives (0, 0, 1).
+// turned to face the eye (the origin), and (materials non-null) its material id. In double from
+// the float view-space vertices, in glm's operation order for cross and dot (as the tests'
+// reference computes it), encoded without normalising (encode_directions), with only lane-exact
+// operations, so all paths write the same bits. A degenerate cross product gives (0, 0, 1).
 inline void face_attributes(const VertexBuffer& vertices, const FaceSource* faces,
                             std::size_t count, std::uint32_t* normals, std::uint32_t* materials) {
   static_assert(sizeof(FaceSource) == 4 * sizeof(std::int32_t));
   const vint lane4 = iota_i() * splat_i(4);
-  const float* const x = vertices.x.data();
-  const float* const y = vertices.y.data();
-  const float* const z = vertices.z.data();
+  // The view-space x, y, z (and the unused float) of record idx start at view + 8 · idx.
+  const float* const view = reinterpret_cast<const float*>(vertices.records.data()) + kRecordViewX;
   const vdouble zero = splat_d(0.0);
   for (std::size_t i = 0; i < count; i += kLanes) {
     const int n =
@@ -98,15 +107,14 @@ inline void face_attributes(const VertexBuffer& vertices, const FaceSource* face
       v2 = gather_i(face + 2, lane4, active);
       material = gather_i(face + 3, lane4, active);
     }
-    const vdouble p0x = to_double(gather(x, v0, active));
-    const vdouble p0y = to_double(gather(y, v0, active));
-    const vdouble p0z = to_double(gather(z, v0, active));
-    const vdouble ax = to_double(gather(x, v1, active)) - p0x;
-    const vdouble ay = to_double(gather(y, v1, active)) - p0y;
-    const vdouble az = to_double(gather(z, v1, active)) - p0z;
-    const vdouble bx = to_double(gather(x, v2, active)) - p0x;
-    const vdouble by = to_double(gather(y, v2, active)) - p0y;
-    const vdouble bz = to_double(gather(z, v2, active)) - p0z;
+    // Inactive lanes hold index 0 (the gathers' fill), a record that exists.
+    vfloat x0, y0, z0, x1, y1, z1, x2, y2, z2, unused;
+    load_records4(view, kRecordFloats, v0, x0, y0, z0, unused);
+    load_records4(view, kRecordFloats, v1, x1, y1, z1, unused);
+    load_records4(view, kRecordFloats, v2, x2, y2, z2, unused);
+    const vdouble p0x = to_double(x0), p0y = to_double(y0), p0z = to_double(z0);
+    const vdouble ax = to_double(x1) - p0x, ay = to_double(y1) - p0y, az = to_double(z1) - p0z;
+    const vdouble bx = to_double(x2) - p0x, by = to_double(y2) - p0y, bz = to_double(z2) - p0z;
     vdouble nx = ay * bz - by * az, ny = az * bx - bz * ax, nz = ax * by - bx * ay;
     // Facing away: dot(n, -p0) < 0, i.e. dot(n, p0) > 0 (negating every product negates the sum).
     const vdmask away = (nx * p0x + ny * p0y + nz * p0z) > zero;
