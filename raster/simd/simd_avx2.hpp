@@ -261,9 +261,9 @@ inline void load_fields4_i(const std::int32_t* p, vint& f0, vint& f1, vint& f2, 
   f2.v = _mm256_unpacklo_epi64(hi01, hi23);
   f3.v = _mm256_unpackhi_epi64(hi01, hi23);
 }
-// kLanes records of 8 floats at p (32-byte aligned), record i from lane i of f[0..7]: an 8×8
-// transpose and one whole-record store each.
-inline void store_records8(float* p, const vfloat (&f)[8]) {
+// Records [0, count) of 8 floats at p (32-byte aligned), record i from lane i of f[0..7]: an 8×8
+// transpose and one whole-record store each, masked off (no access) from record `count` on.
+inline void store_records8(float* p, const vfloat (&f)[8], int count) {
   const __m256 t0 = _mm256_unpacklo_ps(f[0].v, f[1].v), t1 = _mm256_unpackhi_ps(f[0].v, f[1].v);
   const __m256 t2 = _mm256_unpacklo_ps(f[2].v, f[3].v), t3 = _mm256_unpackhi_ps(f[2].v, f[3].v);
   const __m256 t4 = _mm256_unpacklo_ps(f[4].v, f[5].v), t5 = _mm256_unpackhi_ps(f[4].v, f[5].v);
@@ -273,9 +273,17 @@ inline void store_records8(float* p, const vfloat (&f)[8]) {
                        _mm256_shuffle_ps(t1, t3, 0x44), _mm256_shuffle_ps(t1, t3, 0xEE),
                        _mm256_shuffle_ps(t4, t6, 0x44), _mm256_shuffle_ps(t4, t6, 0xEE),
                        _mm256_shuffle_ps(t5, t7, 0x44), _mm256_shuffle_ps(t5, t7, 0xEE)};
+  if (count == 8) {
+    for (int r = 0; r < 4; ++r) {
+      _mm256_store_ps(p + 8 * r, _mm256_permute2f128_ps(u[r], u[r + 4], 0x20));
+      _mm256_store_ps(p + 8 * (r + 4), _mm256_permute2f128_ps(u[r], u[r + 4], 0x31));
+    }
+    return;
+  }
+  const auto keep = [count](int r) { return _mm256_set1_epi32(r < count ? -1 : 0); };
   for (int r = 0; r < 4; ++r) {
-    _mm256_store_ps(p + 8 * r, _mm256_permute2f128_ps(u[r], u[r + 4], 0x20));
-    _mm256_store_ps(p + 8 * (r + 4), _mm256_permute2f128_ps(u[r], u[r + 4], 0x31));
+    _mm256_maskstore_ps(p + 8 * r, keep(r), _mm256_permute2f128_ps(u[r], u[r + 4], 0x20));
+    _mm256_maskstore_ps(p + 8 * (r + 4), keep(r + 4), _mm256_permute2f128_ps(u[r], u[r + 4], 0x31));
   }
 }
 // Floats 0-3 at base + stride · idx[i] into lane i of f0-f3: a 16-byte load per lane and a

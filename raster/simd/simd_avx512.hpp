@@ -274,9 +274,10 @@ inline void load_fields4_i(const std::int32_t* p, vint& f0, vint& f1, vint& f2, 
   f2.v = _mm512_shuffle_i64x2(ab23, cd23, 0x44);
   f3.v = _mm512_shuffle_i64x2(ab23, cd23, 0xEE);
 }
-// kLanes records of 8 floats at p (32-byte aligned), record i from lane i of f[0..7]: the AVX2
-// 8×8 transpose on each half of the lanes, and one whole-record store each.
-inline void store_records8(float* p, const vfloat (&f)[8]) {
+// Records [0, count) of 8 floats at p (32-byte aligned), record i from lane i of f[0..7]: the AVX2
+// 8×8 transpose on each half of the lanes, and one whole-record store each, masked off (no
+// access) from record `count` on.
+inline void store_records8(float* p, const vfloat (&f)[8], int count) {
   for (int half = 0; half < 2; ++half) {
     __m256 g[8];
     for (int k = 0; k < 8; ++k) {
@@ -291,10 +292,16 @@ inline void store_records8(float* p, const vfloat (&f)[8]) {
                          _mm256_shuffle_ps(t4, t6, 0x44), _mm256_shuffle_ps(t4, t6, 0xEE),
                          _mm256_shuffle_ps(t5, t7, 0x44), _mm256_shuffle_ps(t5, t7, 0xEE)};
     float* q = p + 64 * half;
+    const int first = 8 * half;
+    const auto keep = [count, first](int r) {
+      return static_cast<__mmask8>(first + r < count ? 0xFF : 0);
+    };
     for (int r = 0; r < 4; ++r) {
-      _mm256_store_ps(q + 8 * r, _mm256_permute2f128_ps(u[r], u[r + 4], 0x20));
-      _mm256_store_ps(q + 8 * (r + 4), _mm256_permute2f128_ps(u[r], u[r + 4], 0x31));
+      _mm256_mask_store_ps(q + 8 * r, keep(r), _mm256_permute2f128_ps(u[r], u[r + 4], 0x20));
+      _mm256_mask_store_ps(q + 8 * (r + 4), keep(r + 4),
+                           _mm256_permute2f128_ps(u[r], u[r + 4], 0x31));
     }
+    if (count <= 8) return;  // the second half holds no record to store
   }
 }
 // Floats 0-3 at base + stride · idx[i] into lane i of f0-f3: a 16-byte load per lane and a

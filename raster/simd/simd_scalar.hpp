@@ -332,9 +332,10 @@ inline void load_fields4_i(const std::int32_t* p, vint& f0, vint& f1, vint& f2, 
     f3.v[i] = p[4 * i + 3];
   }
 }
-// kLanes records of 8 floats at p, record i from lane i of f[0..7].
-inline void store_records8(float* p, const vfloat (&f)[8]) {
+// Records [0, count) of 8 floats at p, record i from lane i of f[0..7].
+inline void store_records8(float* p, const vfloat (&f)[8], int count) {
   SOFTAO_LANES {
+    if (i >= count) break;
     for (int k = 0; k < 8; ++k) p[8 * i + k] = f[k].v[i];
   }
 }

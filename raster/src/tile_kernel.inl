@@ -70,14 +70,8 @@ inline void transform_vertices(const float* positions, std::size_t count, const 
         vy,
         vz,
         splat(0.0f)};
-    VertexRecord* o = out.records.data() + out_begin + i;
-    if (n == kLanes) {
-      store_records8(reinterpret_cast<float*>(o), fields);
-    } else {  // the tail must not touch the next instance's vertices (another task's)
-      alignas(64) VertexRecord tail[kLanes];
-      store_records8(reinterpret_cast<float*>(tail), fields);
-      std::memcpy(o, tail, static_cast<std::size_t>(n) * sizeof(VertexRecord));
-    }
+    // A tail's stores stop at n: the next instance's vertices may be another task's.
+    store_records8(reinterpret_cast<float*>(out.records.data() + out_begin + i), fields, n);
   }
 }
 

@@ -1,7 +1,6 @@
 // softao — rasterizer kernels, scalar build of tile_kernel.inl.
 #include <bit>
 #include <cstdint>
-#include <cstring>
 #include <type_traits>
 #include <vector>
 
