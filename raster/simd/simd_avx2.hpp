@@ -226,8 +226,21 @@ inline void deinterleave(vfloat a, vfloat b, vfloat& even, vfloat& odd) {
 // kLanes (x, y, z) triples from the 3 * kLanes floats at p, split into three vectors. Each
 // component takes its lanes from the three loads at positions that differ mod 8, so two blends
 // gather them into one register and one permute orders them: no gathers.
-inline void load_xyz(const float* p, vfloat& x, vfloat& y, vfloat& z) {
-  const __m256 a = _mm256_loadu_ps(p), b = _mm256_loadu_ps(p + 8), c = _mm256_loadu_ps(p + 16);
+// The first `count` triples only, with masked loads, where fewer remain: no read past them, and
+// the other lanes are 0.
+inline void load_xyz(const float* p, int count, vfloat& x, vfloat& y, vfloat& z) {
+  __m256 a, b, c;
+  if (count == 8) {
+    a = _mm256_loadu_ps(p), b = _mm256_loadu_ps(p + 8), c = _mm256_loadu_ps(p + 16);
+  } else {
+    const __m256i lane = _mm256_setr_epi32(0, 1, 2, 3, 4, 5, 6, 7);
+    const __m256i floats = _mm256_set1_epi32(3 * count);
+    a = _mm256_maskload_ps(p, _mm256_cmpgt_epi32(floats, lane));
+    b = _mm256_maskload_ps(
+        p + 8, _mm256_cmpgt_epi32(floats, _mm256_add_epi32(lane, _mm256_set1_epi32(8))));
+    c = _mm256_maskload_ps(
+        p + 16, _mm256_cmpgt_epi32(floats, _mm256_add_epi32(lane, _mm256_set1_epi32(16))));
+  }
   // x: a0 a3 a6 | b1 b4 b7 | c2 c5; y: a1 a4 a7 | b2 b5 | c0 c3 c6; z: a2 a5 | b0 b3 b6 | c1 c4 c7.
   const __m256 x_abc = _mm256_blend_ps(_mm256_blend_ps(a, b, 0x92), c, 0x24);
   const __m256 y_abc = _mm256_blend_ps(_mm256_blend_ps(a, b, 0x24), c, 0x49);

@@ -237,8 +237,17 @@ inline void deinterleave(vfloat a, vfloat b, vfloat& even, vfloat& odd) {
 }
 // kLanes (x, y, z) triples from the 3 * kLanes floats at p, split into three vectors: three
 // loads and six two-source permutes instead of three gathers.
-inline void load_xyz(const float* p, vfloat& x, vfloat& y, vfloat& z) {
-  const __m512 a = _mm512_loadu_ps(p), b = _mm512_loadu_ps(p + 16), c = _mm512_loadu_ps(p + 32);
+// The first `count` triples only, with masked loads, where fewer remain: no read past them, and
+// the other lanes are 0.
+inline void load_xyz(const float* p, int count, vfloat& x, vfloat& y, vfloat& z) {
+  const int floats = 3 * count;  // the masks of the three 16-float loads
+  const auto first = [floats](int at) {
+    const int n = floats - at < 0 ? 0 : (floats - at > 16 ? 16 : floats - at);
+    return static_cast<__mmask16>((1u << n) - 1u);
+  };
+  const __m512 a = _mm512_maskz_loadu_ps(first(0), p);
+  const __m512 b = _mm512_maskz_loadu_ps(first(16), p + 16);
+  const __m512 c = _mm512_maskz_loadu_ps(first(32), p + 32);
   // First from a:b (indices 0-31), then the lanes past 31 from c (16 + its index).
   const __m512i x_ab = _mm512_setr_epi32(0, 3, 6, 9, 12, 15, 18, 21, 24, 27, 30, 0, 0, 0, 0, 0);
   const __m512i x_c = _mm512_setr_epi32(0, 1, 2, 3, 4, 5, 6, 7, 8, 9, 10, 17, 20, 23, 26, 29);

@@ -306,11 +306,12 @@ inline void deinterleave(vfloat a, vfloat b, vfloat& even, vfloat& odd) {
   }
 }
 // kLanes (x, y, z) triples from the 3 * kLanes floats at p, split into three vectors.
-inline void load_xyz(const float* p, vfloat& x, vfloat& y, vfloat& z) {
+inline void load_xyz(const float* p, int count, vfloat& x, vfloat& y, vfloat& z) {
   SOFTAO_LANES {
-    x.v[i] = p[3 * i];
-    y.v[i] = p[3 * i + 1];
-    z.v[i] = p[3 * i + 2];
+    const bool in = i < count;
+    x.v[i] = in ? p[3 * i] : 0.0f;
+    y.v[i] = in ? p[3 * i + 1] : 0.0f;
+    z.v[i] = in ? p[3 * i + 2] : 0.0f;
   }
 }
 inline vfloat gather(const float* base, vint idx, vmask active) {

@@ -14,20 +14,12 @@
 // stored as whole VertexRecords (an 8×8 transpose per 8 vertices).
 inline void transform_vertices(const float* positions, std::size_t count, const float* m,
                                const ScreenMapping& map, VertexBuffer& out, std::size_t out_begin) {
-  const vint lane3 = iota_i() * splat_i(3);
   for (std::size_t i = 0; i < count; i += kLanes) {
     const int n =
         static_cast<int>(count - i < static_cast<std::size_t>(kLanes) ? count - i : kLanes);
-    const vmask active = mask_first(n);
     const float* base = positions + 3 * i;
     vfloat px, py, pz;
-    if (n == kLanes) {
-      load_xyz(base, px, py, pz);
-    } else {  // the tail: no read past the last position
-      px = gather(base, lane3, active);
-      py = gather(base + 1, lane3, active);
-      pz = gather(base + 2, lane3, active);
-    }
+    load_xyz(base, n, px, py, pz);  // a tail reads no position past the last
     const vfloat vx = splat(m[0]) * px + splat(m[1]) * py + splat(m[2]) * pz + splat(m[3]);
     const vfloat vy = splat(m[4]) * px + splat(m[5]) * py + splat(m[6]) * pz + splat(m[7]);
     const vfloat vz = splat(m[8]) * px + splat(m[9]) * py + splat(m[10]) * pz + splat(m[11]);
