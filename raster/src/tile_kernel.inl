@@ -1108,6 +1108,20 @@ inline void raster_tile(const std::vector<Chunk>& chunks, int tx, int ty, Raster
     view.ids = scratch.ids;
     view.stride = kTileSize;
   }
+  const bool nearest_first =
+      count >= 2 && work.area > kNearestFirstArea && work.area >= kNearestFirstMeanArea * count;
+  scratch.tiles_nearest_first += nearest_first ? 1 : 0;
+  order_tile_pieces(chunks, count, nearest_first, scratch);
+  const std::uint64_t* order = scratch.order.data();
+  // Setups are scattered over their chunks (one line each, 7.7 MB on sponza), and the first load
+  // of one was the kernel's hottest instruction: fetch a few pieces ahead, further in nearest-
+  // first order, which visits them in no address order. The first `ahead` are fetched here,
+  // before the scratch is cleared, which the loop's look-ahead never reached.
+  const std::size_t ahead = nearest_first ? kSortedPrefetchAhead : kPrefetchAhead;
+  for (std::size_t k = 0; k < ahead && k < count; ++k) {
+    __builtin_prefetch(&piece_setup(chunks, order[k]));
+    if (attributes.payload_is_normal) __builtin_prefetch(&piece_normal(chunks, order[k]));
+  }
   const float clear_depth = targets.clear_inv_w;
   const std::uint32_t clear_payload = background_payload(attributes);
   for (int y = 0; y < kTileSize; ++y) {
@@ -1122,16 +1136,7 @@ inline void raster_tile(const std::vector<Chunk>& chunks, int tx, int ty, Raster
   hiz_clear(hiz, tile_x0, tile_y0, clear_depth);
   scratch.pieces += count;
   OutputPrefetch prefetch_out = output_prefetch(targets, out, tx, ty);
-  const bool nearest_first =
-      count >= 2 && work.area > kNearestFirstArea && work.area >= kNearestFirstMeanArea * count;
-  scratch.tiles_nearest_first += nearest_first ? 1 : 0;
-  order_tile_pieces(chunks, count, nearest_first, scratch);
-  const std::uint64_t* order = scratch.order.data();
   const std::uint64_t tile_blocks = image_blocks(tile_x0, tile_y0, targets.width, targets.height);
-  // Setups are scattered over their chunks (one line each, 7.7 MB on sponza), and the first load
-  // of one was the kernel's hottest instruction: fetch a few pieces ahead, further in nearest-
-  // first order, which visits them in no address order.
-  const std::size_t ahead = nearest_first ? kSortedPrefetchAhead : kPrefetchAhead;
   // Nearest first: once the whole tile lies in front of piece k's bound, every later piece is
   // hidden too (their bounds are no larger). Tried at k = 8, 16, 32, 64 and every 64th after.
   std::size_t next_stop_test = nearest_first && !kCountFragments ? 8 : count;
