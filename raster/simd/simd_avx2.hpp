@@ -256,24 +256,6 @@ inline vint gather_i(const std::int32_t* base, vint idx, vmask active) {
   return {_mm256_mask_i32gather_epi32(_mm256_setzero_si256(), base, idx.v,
                                       _mm256_castps_si256(active.v), 4)};
 }
-// The four 32-bit fields of kLanes consecutive 16-byte records at p, one vector per field, lane i
-// from record i: four loads and a transpose, where four gathers waited on each other's latency.
-inline void load_fields4_i(const std::int32_t* p, vint& f0, vint& f1, vint& f2, vint& f3) {
-  const auto* r = reinterpret_cast<const __m256i*>(p);
-  const __m256i a = _mm256_loadu_si256(r), b = _mm256_loadu_si256(r + 1);      // records 0-1, 2-3
-  const __m256i c = _mm256_loadu_si256(r + 2), d = _mm256_loadu_si256(r + 3);  // 4-5, 6-7
-  // Records (0 | 4), (1 | 5), (2 | 6), (3 | 7) in the two 128-bit halves, then 4×4 transposes.
-  const __m256i r04 = _mm256_permute2x128_si256(a, c, 0x20),
-                r15 = _mm256_permute2x128_si256(a, c, 0x31);
-  const __m256i r26 = _mm256_permute2x128_si256(b, d, 0x20),
-                r37 = _mm256_permute2x128_si256(b, d, 0x31);
-  const __m256i lo01 = _mm256_unpacklo_epi32(r04, r15), lo23 = _mm256_unpacklo_epi32(r26, r37);
-  const __m256i hi01 = _mm256_unpackhi_epi32(r04, r15), hi23 = _mm256_unpackhi_epi32(r26, r37);
-  f0.v = _mm256_unpacklo_epi64(lo01, lo23);
-  f1.v = _mm256_unpackhi_epi64(lo01, lo23);
-  f2.v = _mm256_unpacklo_epi64(hi01, hi23);
-  f3.v = _mm256_unpackhi_epi64(hi01, hi23);
-}
 // Records [0, count) of 8 floats at p (32-byte aligned), record i from lane i of f[0..7]: an 8×8
 // transpose and one whole-record store each, masked off (no access) from record `count` on.
 inline void store_records8(float* p, const vfloat (&f)[8], int count) {

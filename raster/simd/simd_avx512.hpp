@@ -265,24 +265,6 @@ inline vfloat gather(const float* base, vint idx, vmask active) {
 inline vint gather_i(const std::int32_t* base, vint idx, vmask active) {
   return {_mm512_mask_i32gather_epi32(_mm512_setzero_si512(), active.v, idx.v, base, 4)};
 }
-// The four 32-bit fields of kLanes consecutive 16-byte records at p, one vector per field, lane i
-// from record i: four loads and two-source permutes, where four gathers waited on each other.
-inline void load_fields4_i(const std::int32_t* p, vint& f0, vint& f1, vint& f2, vint& f3) {
-  const __m512i a = _mm512_loadu_si512(p), b = _mm512_loadu_si512(p + 16);       // records 0-3, 4-7
-  const __m512i c = _mm512_loadu_si512(p + 32), d = _mm512_loadu_si512(p + 48);  // 8-11, 12-15
-  // Fields 0 and 1 (then 2 and 3) of records 0-7 from (a, b) and of 8-15 from (c, d), then the
-  // halves joined.
-  const __m512i even = _mm512_setr_epi32(0, 4, 8, 12, 16, 20, 24, 28, 1, 5, 9, 13, 17, 21, 25, 29);
-  const __m512i odd = _mm512_add_epi32(even, _mm512_set1_epi32(2));
-  const __m512i ab01 = _mm512_permutex2var_epi32(a, even, b),
-                cd01 = _mm512_permutex2var_epi32(c, even, d);
-  const __m512i ab23 = _mm512_permutex2var_epi32(a, odd, b),
-                cd23 = _mm512_permutex2var_epi32(c, odd, d);
-  f0.v = _mm512_shuffle_i64x2(ab01, cd01, 0x44);
-  f1.v = _mm512_shuffle_i64x2(ab01, cd01, 0xEE);
-  f2.v = _mm512_shuffle_i64x2(ab23, cd23, 0x44);
-  f3.v = _mm512_shuffle_i64x2(ab23, cd23, 0xEE);
-}
 // Records [0, count) of 8 floats at p (32-byte aligned), record i from lane i of f[0..7]: the AVX2
 // 8×8 transpose on each half of the lanes, and one whole-record store each, masked off (no
 // access) from record `count` on.

@@ -324,15 +324,6 @@ inline vint gather_i(const std::int32_t* base, vint idx, vmask active) {
   SOFTAO_LANES r.v[i] = active.v[i] ? base[idx.v[i]] : 0;
   return r;
 }
-// The four 32-bit fields of kLanes consecutive 16-byte records at p, one vector per field.
-inline void load_fields4_i(const std::int32_t* p, vint& f0, vint& f1, vint& f2, vint& f3) {
-  SOFTAO_LANES {
-    f0.v[i] = p[4 * i];
-    f1.v[i] = p[4 * i + 1];
-    f2.v[i] = p[4 * i + 2];
-    f3.v[i] = p[4 * i + 3];
-  }
-}
 // Records [0, count) of 8 floats at p, record i from lane i of f[0..7].
 inline void store_records8(float* p, const vfloat (&f)[8], int count) {
   SOFTAO_LANES {

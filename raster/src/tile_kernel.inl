@@ -84,15 +84,8 @@ inline void face_attributes(const VertexBuffer& vertices, const FaceSource* face
         static_cast<int>(count - i < static_cast<std::size_t>(kLanes) ? count - i : kLanes);
     const vmask active = mask_first(n);
     const auto* face = reinterpret_cast<const std::int32_t*>(faces + i);
-    vint v0, v1, v2, material;
-    if (n == kLanes) {
-      load_fields4_i(face, v0, v1, v2, material);
-    } else {  // the last group: gathers, which read no record past the chunk's
-      v0 = gather_i(face, lane4, active);
-      v1 = gather_i(face + 1, lane4, active);
-      v2 = gather_i(face + 2, lane4, active);
-      material = gather_i(face + 3, lane4, active);
-    }
+    const vint v0 = gather_i(face, lane4, active), v1 = gather_i(face + 1, lane4, active);
+    const vint v2 = gather_i(face + 2, lane4, active);
     // Inactive lanes hold index 0 (the gathers' fill), a record that exists.
     vfloat x0, y0, z0, x1, y1, z1, x2, y2, z2, unused;
     load_records4(view, kRecordFloats, v0, x0, y0, z0, unused);
@@ -111,7 +104,8 @@ inline void face_attributes(const VertexBuffer& vertices, const FaceSource* face
     const vint code = encode_directions(nx, ny, nz);
     store_masked_i(reinterpret_cast<std::int32_t*>(normals + i), active, code);
     if (materials != nullptr) {
-      store_masked_i(reinterpret_cast<std::int32_t*>(materials + i), active, material);
+      store_masked_i(reinterpret_cast<std::int32_t*>(materials + i), active,
+                     gather_i(face + 3, lane4, active));
     }
   }
 }
