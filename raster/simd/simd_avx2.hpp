@@ -256,30 +256,13 @@ inline vint gather_i(const std::int32_t* base, vint idx, vmask active) {
   return {_mm256_mask_i32gather_epi32(_mm256_setzero_si256(), base, idx.v,
                                       _mm256_castps_si256(active.v), 4)};
 }
+#include "transpose8.inl"
+
 // Records [0, count) of 8 floats at p (32-byte aligned), record i from lane i of f[0..7]: an 8×8
 // transpose and one whole-record store each, masked off (no access) from record `count` on.
 inline void store_records8(float* p, const vfloat (&f)[8], int count) {
-  const __m256 t0 = _mm256_unpacklo_ps(f[0].v, f[1].v), t1 = _mm256_unpackhi_ps(f[0].v, f[1].v);
-  const __m256 t2 = _mm256_unpacklo_ps(f[2].v, f[3].v), t3 = _mm256_unpackhi_ps(f[2].v, f[3].v);
-  const __m256 t4 = _mm256_unpacklo_ps(f[4].v, f[5].v), t5 = _mm256_unpackhi_ps(f[4].v, f[5].v);
-  const __m256 t6 = _mm256_unpacklo_ps(f[6].v, f[7].v), t7 = _mm256_unpackhi_ps(f[6].v, f[7].v);
-  // Fields 0-3 (u0-u3) and 4-7 (u4-u7) of records (0 | 4), (1 | 5), (2 | 6), (3 | 7).
-  const __m256 u[8] = {_mm256_shuffle_ps(t0, t2, 0x44), _mm256_shuffle_ps(t0, t2, 0xEE),
-                       _mm256_shuffle_ps(t1, t3, 0x44), _mm256_shuffle_ps(t1, t3, 0xEE),
-                       _mm256_shuffle_ps(t4, t6, 0x44), _mm256_shuffle_ps(t4, t6, 0xEE),
-                       _mm256_shuffle_ps(t5, t7, 0x44), _mm256_shuffle_ps(t5, t7, 0xEE)};
-  if (count == 8) {
-    for (int r = 0; r < 4; ++r) {
-      _mm256_store_ps(p + 8 * r, _mm256_permute2f128_ps(u[r], u[r + 4], 0x20));
-      _mm256_store_ps(p + 8 * (r + 4), _mm256_permute2f128_ps(u[r], u[r + 4], 0x31));
-    }
-    return;
-  }
-  const auto keep = [count](int r) { return _mm256_set1_epi32(r < count ? -1 : 0); };
-  for (int r = 0; r < 4; ++r) {
-    _mm256_maskstore_ps(p + 8 * r, keep(r), _mm256_permute2f128_ps(u[r], u[r + 4], 0x20));
-    _mm256_maskstore_ps(p + 8 * (r + 4), keep(r + 4), _mm256_permute2f128_ps(u[r], u[r + 4], 0x31));
-  }
+  const __m256 g[8] = {f[0].v, f[1].v, f[2].v, f[3].v, f[4].v, f[5].v, f[6].v, f[7].v};
+  store_transposed8(p, g, count);
 }
 // Floats 0-3 at base + stride · idx[i] into lane i of f0-f3: a 16-byte load per lane and a
 // transpose, rather than four gathers.

@@ -265,34 +265,18 @@ inline vfloat gather(const float* base, vint idx, vmask active) {
 inline vint gather_i(const std::int32_t* base, vint idx, vmask active) {
   return {_mm512_mask_i32gather_epi32(_mm512_setzero_si512(), active.v, idx.v, base, 4)};
 }
+#include "transpose8.inl"
+
 // Records [0, count) of 8 floats at p (32-byte aligned), record i from lane i of f[0..7]: the AVX2
 // 8×8 transpose on each half of the lanes, and one whole-record store each, masked off (no
 // access) from record `count` on.
 inline void store_records8(float* p, const vfloat (&f)[8], int count) {
-  for (int half = 0; half < 2; ++half) {
+  for (int half = 0; half < 2 && 8 * half < count; ++half) {
     __m256 g[8];
     for (int k = 0; k < 8; ++k) {
       g[k] = half == 0 ? _mm512_castps512_ps256(f[k].v) : _mm512_extractf32x8_ps(f[k].v, 1);
     }
-    const __m256 t0 = _mm256_unpacklo_ps(g[0], g[1]), t1 = _mm256_unpackhi_ps(g[0], g[1]);
-    const __m256 t2 = _mm256_unpacklo_ps(g[2], g[3]), t3 = _mm256_unpackhi_ps(g[2], g[3]);
-    const __m256 t4 = _mm256_unpacklo_ps(g[4], g[5]), t5 = _mm256_unpackhi_ps(g[4], g[5]);
-    const __m256 t6 = _mm256_unpacklo_ps(g[6], g[7]), t7 = _mm256_unpackhi_ps(g[6], g[7]);
-    const __m256 u[8] = {_mm256_shuffle_ps(t0, t2, 0x44), _mm256_shuffle_ps(t0, t2, 0xEE),
-                         _mm256_shuffle_ps(t1, t3, 0x44), _mm256_shuffle_ps(t1, t3, 0xEE),
-                         _mm256_shuffle_ps(t4, t6, 0x44), _mm256_shuffle_ps(t4, t6, 0xEE),
-                         _mm256_shuffle_ps(t5, t7, 0x44), _mm256_shuffle_ps(t5, t7, 0xEE)};
-    float* q = p + 64 * half;
-    const int first = 8 * half;
-    const auto keep = [count, first](int r) {
-      return static_cast<__mmask8>(first + r < count ? 0xFF : 0);
-    };
-    for (int r = 0; r < 4; ++r) {
-      _mm256_mask_store_ps(q + 8 * r, keep(r), _mm256_permute2f128_ps(u[r], u[r + 4], 0x20));
-      _mm256_mask_store_ps(q + 8 * (r + 4), keep(r + 4),
-                           _mm256_permute2f128_ps(u[r], u[r + 4], 0x31));
-    }
-    if (count <= 8) return;  // the second half holds no record to store
+    store_transposed8(p + 64 * half, g, count - 8 * half);
   }
 }
 // Floats 0-3 at base + stride · idx[i] into lane i of f0-f3: a 16-byte load per lane and a
