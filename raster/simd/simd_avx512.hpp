@@ -276,7 +276,7 @@ inline void store_records8(float* p, const vfloat (&f)[8], int count) {
     for (int k = 0; k < 8; ++k) {
       g[k] = half == 0 ? _mm512_castps512_ps256(f[k].v) : _mm512_extractf32x8_ps(f[k].v, 1);
     }
-    store_transposed8(p + 64 * half, g, count - 8 * half);
+    store_transposed8(p + std::ptrdiff_t{64} * half, g, count - 8 * half);
   }
 }
 // Floats 0-3 at base + stride · idx[i] into lane i of f0-f3: a 16-byte load per lane and a

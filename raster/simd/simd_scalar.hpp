@@ -308,10 +308,13 @@ inline void deinterleave(vfloat a, vfloat b, vfloat& even, vfloat& odd) {
 // kLanes (x, y, z) triples from the 3 * kLanes floats at p, split into three vectors.
 inline void load_xyz(const float* p, int count, vfloat& x, vfloat& y, vfloat& z) {
   SOFTAO_LANES {
-    const bool in = i < count;
-    x.v[i] = in ? p[3 * i] : 0.0f;
-    y.v[i] = in ? p[3 * i + 1] : 0.0f;
-    z.v[i] = in ? p[3 * i + 2] : 0.0f;
+    x.v[i] = y.v[i] = z.v[i] = 0.0f;
+    if (i < count) {
+      const float* triple = p + std::ptrdiff_t{3} * i;
+      x.v[i] = triple[0];
+      y.v[i] = triple[1];
+      z.v[i] = triple[2];
+    }
   }
 }
 inline vfloat gather(const float* base, vint idx, vmask active) {
@@ -328,7 +331,7 @@ inline vint gather_i(const std::int32_t* base, vint idx, vmask active) {
 inline void store_records8(float* p, const vfloat (&f)[8], int count) {
   SOFTAO_LANES {
     if (i >= count) break;
-    for (int k = 0; k < 8; ++k) p[8 * i + k] = f[k].v[i];
+    for (int k = 0; k < 8; ++k) p[std::ptrdiff_t{8} * i + k] = f[k].v[i];
   }
 }
 // Floats 0-3 at base + stride · idx[i] into lane i of f0-f3.

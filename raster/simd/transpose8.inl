@@ -2,7 +2,7 @@
 // store whole vertex records (store_records8): plain AVX2 intrinsics, written once. Included
 // inside each wrapper's own namespace, never shared: an inline function compiled for AVX-512 in
 // one translation unit and for AVX2 in another would be one symbol, and the linker could hand
-// the AVX-512 build to the AVX2 path. Needs <immintrin.h>.
+// the AVX-512 build to the AVX2 path. Needs <immintrin.h> and <cstddef>.
 
 // Rows [0, count) of the 8×8 transpose of g (row r = lane r of g[0..7]) to p + 8 r, p 32-byte
 // aligned: unpacks, shuffles and 128-bit permutes, then one whole-row store each, masked off (no
@@ -18,14 +18,14 @@ inline void store_transposed8(float* p, const __m256 (&g)[8], int count) {
                        _mm256_shuffle_ps(t4, t6, 0x44), _mm256_shuffle_ps(t4, t6, 0xEE),
                        _mm256_shuffle_ps(t5, t7, 0x44), _mm256_shuffle_ps(t5, t7, 0xEE)};
   if (count >= 8) {
-    for (int r = 0; r < 4; ++r) {
+    for (std::ptrdiff_t r = 0; r < 4; ++r) {
       _mm256_store_ps(p + 8 * r, _mm256_permute2f128_ps(u[r], u[r + 4], 0x20));
       _mm256_store_ps(p + 8 * (r + 4), _mm256_permute2f128_ps(u[r], u[r + 4], 0x31));
     }
     return;
   }
-  const auto keep = [count](int r) { return _mm256_set1_epi32(r < count ? -1 : 0); };
-  for (int r = 0; r < 4; ++r) {
+  const auto keep = [count](std::ptrdiff_t r) { return _mm256_set1_epi32(r < count ? -1 : 0); };
+  for (std::ptrdiff_t r = 0; r < 4; ++r) {
     _mm256_maskstore_ps(p + 8 * r, keep(r), _mm256_permute2f128_ps(u[r], u[r + 4], 0x20));
     _mm256_maskstore_ps(p + 8 * (r + 4), keep(r + 4), _mm256_permute2f128_ps(u[r], u[r + 4], 0x31));
   }
