@@ -68,12 +68,12 @@ struct ScreenMapping {
   float guard_min_x = 0, guard_max_x = 0, guard_min_y = 0, guard_max_y = 0;  // pixels
 };
 
-// Transformed vertices, planar. X/Y are snapped sub-pixel coordinates (valid when the outcode has
-// neither kBehindNear nor kOutsideGuard), inv_w = 1/w is what the depth buffer stores.
 // One transformed vertex in 32 bytes: first what setup reads of every vertex (the snapped screen
 // position, 1/w and the outcode), then the view-space position, which only the attribute kernel
 // and clipping read. One record rather than seven planes: setup touches one line per vertex, not
-// four, and the attribute kernel finds the records setup has just brought into cache.
+// four, and the attribute kernel finds the records setup has just brought into cache. sx and sy
+// are valid when the outcode has neither kBehindNear nor kOutsideGuard; inv_w = 1/w is what the
+// depth buffer stores.
 struct alignas(32) VertexRecord {
   std::int32_t sx, sy;  // sub-pixel units
   float inv_w;

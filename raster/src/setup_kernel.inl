@@ -422,7 +422,7 @@ class ChunkBuilder {
 
   Chunk& chunk_;
   const ScreenMapping mapping_;
-  // The vertex planes, looked up once per chunk rather than through the vectors per triangle.
+  // The vertex records, looked up once per chunk rather than through the vector per triangle.
   const VertexRecord* const vertex_;
   const std::int32_t last_x_, last_y_;  // the image's last pixel column and row
   const int tiles_x_;
