@@ -81,9 +81,11 @@ struct alignas(32) VertexRecord {
   float x, y, z;  // view space
   float unused;
 };
-static_assert(sizeof(VertexRecord) == 8 * sizeof(float));
-// Float offsets in a record, for the kernels' whole-record loads and stores.
-inline constexpr int kRecordFloats = 8, kRecordViewX = 4;
+// Sizes and offsets in floats, for the kernels' whole-record loads and stores: eight fields, one
+// 8×8 transpose per 8 vertices (store_records8), and x, y, z contiguous for load_records4.
+inline constexpr int kRecordFloats = static_cast<int>(sizeof(VertexRecord) / sizeof(float));
+inline constexpr int kRecordViewX = static_cast<int>(offsetof(VertexRecord, x) / sizeof(float));
+static_assert(kRecordFloats == 8 && offsetof(VertexRecord, z) == offsetof(VertexRecord, x) + 8);
 
 struct VertexBuffer {
   std::vector<VertexRecord> records;

@@ -1063,6 +1063,13 @@ inline std::uint32_t piece_id(const std::vector<Chunk>& chunks, std::uint64_t en
 inline const std::uint32_t& piece_normal(const std::vector<Chunk>& chunks, std::uint64_t entry) {
   return piece_chunk(chunks, entry).normals[piece_local(entry)];
 }
+// Starts fetching what drawing the piece reads first: its setup and, where the tile stores codes,
+// its normal code.
+inline void prefetch_piece(const std::vector<Chunk>& chunks, std::uint64_t entry,
+                           const FlatAttributes& attributes) {
+  __builtin_prefetch(&piece_setup(chunks, entry));
+  if (attributes.payload_is_normal) __builtin_prefetch(&piece_normal(chunks, entry));
+}
 // What the piece writes to the tile's id plane: its id, or its normal code (payload_is_normal).
 inline std::uint32_t piece_payload(const std::vector<Chunk>& chunks, std::uint64_t entry,
                                    const FlatAttributes& attributes) {
@@ -1112,10 +1119,7 @@ inline void raster_tile(const std::vector<Chunk>& chunks, int tx, int ty, Raster
   // first order, which visits them in no address order. The first `ahead` are fetched here,
   // before the scratch is cleared, which the loop's look-ahead never reached.
   const std::size_t ahead = nearest_first ? kSortedPrefetchAhead : kPrefetchAhead;
-  for (std::size_t k = 0; k < ahead && k < count; ++k) {
-    __builtin_prefetch(&piece_setup(chunks, order[k]));
-    if (attributes.payload_is_normal) __builtin_prefetch(&piece_normal(chunks, order[k]));
-  }
+  for (std::size_t k = 0; k < ahead && k < count; ++k) prefetch_piece(chunks, order[k], attributes);
   const float clear_depth = targets.clear_inv_w;
   const std::uint32_t clear_payload = background_payload(attributes);
   for (int y = 0; y < kTileSize; ++y) {
@@ -1146,11 +1150,7 @@ inline void raster_tile(const std::vector<Chunk>& chunks, int tx, int ty, Raster
         }
       }
     }
-    if (k + ahead < count) {
-      const auto* next = reinterpret_cast<const char*>(&piece_setup(chunks, order[k + ahead]));
-      __builtin_prefetch(next);
-      if (attributes.payload_is_normal) __builtin_prefetch(&piece_normal(chunks, order[k + ahead]));
-    }
+    if (k + ahead < count) prefetch_piece(chunks, order[k + ahead], attributes);
     const TriangleSetup& t = piece_setup(chunks, order[k]);
     const int x0 = t.min_x > tile_x0 ? t.min_x : tile_x0;
     const int y0 = t.min_y > tile_y0 ? t.min_y : tile_y0;
